@@ -217,6 +217,14 @@ void run_suite(const SuiteOptions& o) {
       nlohmann::json summary;
       if (fs::exists(dir / "summary.json")) {
         std::ifstream(dir / "summary.json") >> summary;
+        // A kept run must be the run this suite would make, or the table would mix materials or rates.
+        const auto kept = (dir / "summary.json").string();
+        if (summary.value("material", std::string()) != m.file)
+          throw_input_error(kept, 0, "material", "kept run used '{}', this suite '{}'; use another --out",
+                            summary.value("material", std::string()), m.file);
+        if (summary.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
+          throw_input_error(kept, 0, "platen_velocity_m_s", "kept run used {} m/s, this suite {} m/s; use another --out",
+                            summary.value("platen_velocity_m_s", 0.0), o.platen_velocity);
         say(fmt::format("seed {} {}: kept from an earlier run", seed, name));
       } else {
         if (!specimen) {

@@ -151,6 +151,10 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto again = gbmlab(suite + " --force");
   CHECK(again.code == 0);
   CHECK(again.out.find("kept from an earlier run") != std::string::npos);
+  // ... but never a kept run made at another rate, which would mix into the table unseen.
+  const auto slower = gbmlab(suite + " --force --platen-velocity 0.0125");
+  CHECK(slower.code == 1);
+  CHECK(slower.out.find("platen_velocity_m_s") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 1);
 }
