@@ -22,6 +22,7 @@ void add_hb_commands(CLI::App& app);        // hb params, hb fit, gsi back
 void add_rockmass_commands(CLI::App& app);  // rockmass analyze, report
 void add_dem_commands(CLI::App& app);       // dem scene (and, through it, the lab below)
 void add_dem_lab_commands(CLI::App& dem);   // dem specimen, dem test, dem suite
+void add_dem_compare_command(CLI::App& dem);  // dem compare
 void add_diagnose_commands(CLI::App& app);  // diagnose, diagnose-trials
 
 // Prints JSON or text to stdout.

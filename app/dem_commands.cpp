@@ -73,6 +73,7 @@ void add_dem_commands(CLI::App& app) {
   s->footer("Example: gbmlab dem scene dem/examples/two_disk_bond.json --out /tmp/bond --threads 2");
   s->callback([opts] { run_scene_command(*opts); });
   add_dem_lab_commands(*dem);
+  add_dem_compare_command(*dem);
 }
 
 }  // namespace gbmlab::app

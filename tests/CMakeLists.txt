@@ -5,7 +5,7 @@ gbmlab_add_test(rockmass SOURCES
   rockmass/mohr_coulomb_test.cpp rockmass/patton_test.cpp rockmass/lab_data_test.cpp
   rockmass/envelope_fits_test.cpp rockmass/degradation_test.cpp rockmass/diagnose_test.cpp
   LABELS physics)
-gbmlab_add_test(reports SOURCES reports/degradation_report_test.cpp)
+gbmlab_add_test(reports SOURCES reports/degradation_report_test.cpp reports/dem_table3_test.cpp)
 # The CLI end to end: runs the built gbmlab binary as a user would.
 gbmlab_add_test(app SOURCES app/cli_test.cpp LINK nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(gbmlab_app_tests gbmlab)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -147,6 +148,17 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(j["n"] == 3);
   CHECK(j["sigma_ci_MPa"]["value"].get<double>() > 10);
   CHECK(j["converged"] == true);
+  // The suite sets itself beside the paper's Table 3 and the lab envelope.
+  const auto cmp = gbmlab("dem compare --intact " + (dir / "suite").string() + " --no-plot --out " + (dir / "cmp").string());
+  REQUIRE(cmp.code == 0);
+  std::ifstream table3(dir / "cmp" / "table3.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(table3, line);) lines.push_back(line);
+  REQUIRE(lines.size() == 5);  // header + intact UCS, E, sigma_t, sigma_t/UCS
+  CHECK(lines[0].rfind("material,property,lab,paper_gbm,gbmlab_mean,gbmlab_sd,n_seeds", 0) == 0);
+  CHECK(lines[1].rfind("intact,UCS_MPa,73.5,68.4,", 0) == 0);
+  CHECK(lines[1].find(",1,") != std::string::npos);  // one seed
+  CHECK(gbmlab("dem compare --intact " + (dir / "suite").string() + " --no-plot --out " + (dir / "cmp").string()).code == 1);
   // A rerun keeps the finished tests instead of running them again.
   const auto again = gbmlab(suite + " --force");
   CHECK(again.code == 0);
