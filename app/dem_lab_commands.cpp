@@ -32,6 +32,7 @@ extern "C" void on_lab_interrupt(int) { g_stop.store(true); }
 
 struct SpecimenOptions {
   std::string material, size_mm, specimen_dir, out;
+  std::vector<std::string> set;  // material overrides TABLE.KEY=VALUE
   std::uint64_t seed = 1;
   std::optional<int> threads;
   bool force = false, no_plot = false;
@@ -78,7 +79,7 @@ void add_specimen_files(OutputSet& out, const Specimen& s, const MaterialDef& m,
 
 void run_specimen(const SpecimenOptions& o) {
   set_threads(o.threads);
-  const auto m = load_material(o.material);
+  const auto m = load_material(o.material, o.set);
   const bool with_plot = !o.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
   OutputSet pre(o.out, o.force);
@@ -164,7 +165,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
 
 void run_test(const TestOptions& o) {
   set_threads(o.specimen.threads);
-  const auto m = load_material(o.specimen.material);
+  const auto m = load_material(o.specimen.material, o.specimen.set);
   const auto def = lab_def(o);
   const bool with_plot = !o.specimen.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
@@ -187,7 +188,7 @@ struct SuiteOptions {
 
 void run_suite(const SuiteOptions& o) {
   set_threads(o.specimen.threads);
-  const auto m = load_material(o.specimen.material);
+  const auto m = load_material(o.specimen.material, o.specimen.set);
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
   for (double s3 : o.sigma3_MPa)
     if (!(s3 >= 0) || !std::isfinite(s3)) throw_input_error("", 0, "--sigma3-MPa", "confinements must be >= 0, got {}", s3);
@@ -269,6 +270,7 @@ void run_suite(const SuiteOptions& o) {
 
 void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required) {
   c->add_option("--material", o.material, "material TOML (data/dem/marble_intact.toml, ...)")->required();
+  c->add_option("--set", o.set, "override a material key, TABLE.KEY=VALUE in TOML (repeatable), e.g. --set 'grains.split=\"area\"'");
   c->add_option("--size-mm", o.size_mm, "specimen WIDTHxHEIGHT in mm (default: the material's, 20x50)");
   c->add_option("--seed", o.seed, "genesis seed")->capture_default_str();
   c->add_option("--threads", o.threads, "OpenMP threads (default: OMP_NUM_THREADS)");

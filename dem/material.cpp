@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
@@ -71,15 +72,40 @@ private:
   const toml::table* t_ = nullptr;
 };
 
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw_input_error("", 0, "--set", "expected TABLE.KEY=VALUE, got '{}'", assignment);
+  const auto table = assignment.substr(0, dot), key = assignment.substr(dot + 1, eq - dot - 1);
+  toml::table value;
+  try {
+    value = toml::parse("v = " + assignment.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw_input_error("", 0, "--set", "'{}': the value is not TOML ({}); strings need quotes", assignment, e.description());
+  }
+  auto* t = root[table].as_table();
+  if (!t) throw_input_error("", 0, "--set", "'{}': no table [{}] in the material", assignment, table);
+  // Native values, so the new node has no source line (messages then name no line of the file).
+  const auto* v = value.get("v");
+  if (auto text = v->value_exact<std::string>()) t->insert_or_assign(key, *text);
+  else if (auto i = v->value_exact<std::int64_t>()) t->insert_or_assign(key, *i);
+  else if (auto d = v->value_exact<double>()) t->insert_or_assign(key, *d);
+  else if (auto b = v->value_exact<bool>()) t->insert_or_assign(key, *b);
+  else if (const auto* a = v->as_array()) t->insert_or_assign(key, *a);
+  else throw_input_error("", 0, "--set", "'{}': expected a number, string, boolean or array", assignment);
+}
+
 }  // namespace
 
-MaterialDef parse_material(const std::string& text, const std::string& label) {
+MaterialDef parse_material(const std::string& text, const std::string& label, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, label);
   } catch (const toml::parse_error& e) {
     throw_input_error(label, e.source().begin.line, "", "invalid TOML: {}", e.description());
   }
+  for (const auto& o : overrides) apply_override(root, o);
   for (const auto& [key, node] : root) {
     static const std::set<std::string> tables{"particles", "contacts", "parallel_bond", "smooth_joint", "grains", "specimen"};
     if (!tables.count(std::string(key.str())))
@@ -87,6 +113,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label) {
   }
   MaterialDef m;
   m.file = label;
+  if (!overrides.empty()) m.file += fmt::format(" [{}]", fmt::join(overrides, ", "));
   const Table p(root, "particles", label, {"R_min_m", "R_ratio", "density_kg_m3"});
   m.R_min = p.positive("R_min_m");
   m.R_ratio = p.number("R_ratio");
@@ -143,12 +170,12 @@ MaterialDef parse_material(const std::string& text, const std::string& label) {
   return m;
 }
 
-MaterialDef load_material(const std::filesystem::path& path) {
+MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in) throw_input_error(path.string(), 0, "", "cannot open file");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_material(text.str(), path.string());
+  return parse_material(text.str(), path.string(), overrides);
 }
 
 JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, double thickness, double nx, double ny) {

@@ -21,7 +21,7 @@ struct JointMaterial {
 };
 
 struct MaterialDef {
-  std::string file;
+  std::string file;             // the TOML file, with its overrides
   double R_min = 0;             // [m]
   double R_ratio = 1.66;        // R_max / R_min [-]
   double density = 2700;        // [kg/m^3]
@@ -37,9 +37,12 @@ struct MaterialDef {
   double R_max() const { return R_min * R_ratio; }
 };
 
-// Throws InputError naming file, line and key.
-MaterialDef load_material(const std::filesystem::path& path);
-MaterialDef parse_material(const std::string& text, const std::string& label);
+// Throws InputError naming file, line and key. Each override "table.key=value" (a TOML value:
+// `grains.split="area"`, `smooth_joint.phi_b_deg=55`) replaces or adds that key before the checks,
+// so a variant is one command-line switch, not a copied file; MaterialDef::file then records the
+// overrides ("marble.toml [grains.split=\"area\"]"), and so does every summary that names it.
+MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+MaterialDef parse_material(const std::string& text, const std::string& label, const std::vector<std::string>& overrides = {});
 
 // The joint definition a grain-boundary pair (radii R_A, R_B) gets: stiffness inherited from the
 // linear contact and parallel bond it replaces, times the material's factor (Bahrani et al. 3.4).

@@ -170,4 +170,23 @@ height_m = 0.05
   CHECK(with("fractions = [0.5, 0.5]", "fractions = [0.5, 0.4]").find("must sum to 1") != std::string::npos);
   CHECK(with("c_Pa = 300e6\n", "").find("parallel_bond.c_Pa: missing") != std::string::npos);
   CHECK(with("[specimen]", "[specimens]").find("unknown table") != std::string::npos);
+
+  // A variant is an override on the command line; it goes through the same checks and is named.
+  const auto area = parse_material(good, "m.toml", {"grains.split=\"area\"", "smooth_joint.phi_b_deg=55"});
+  CHECK_FALSE(area.split_by_number);
+  CHECK(area.joint.phi_b_deg == 55.0);
+  CHECK(area.file == "m.toml [grains.split=\"area\", smooth_joint.phi_b_deg=55]");
+  auto bad = [&](const std::string& o) {
+    try {
+      parse_material(good, "m.toml", {o});
+    } catch (const gbmlab::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(bad("grains.split=area").find("strings need quotes") != std::string::npos);
+  CHECK(bad("grains.splt=\"area\"") == "m.toml: grains.splt: unknown key");
+  CHECK(bad("smooth_joint.phi_b_deg=95").find("must lie in [0, 90)") != std::string::npos);
+  CHECK(bad("grain.split=\"area\"").find("no table [grain]") != std::string::npos);
+  CHECK(bad("phi_b_deg").find("expected TABLE.KEY=VALUE") != std::string::npos);
 }
