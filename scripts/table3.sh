@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The paper's Table 3 and failure envelopes from the virtual lab (about 80 min on 2 cores): the
+# The paper's Table 3 and failure envelopes from the virtual lab (about 90 min on 2 cores): the
 # Table 1-2 micro-properties on the full 20 x 50 mm specimen, 3 seeds of intact marble (tension,
 # UCS, biaxial 3.5-35 MPa) and of granulated marble (tension, UCS), one seed of granulated
-# biaxial tests (3.5 and 35 MPa); then `gbmlab dem compare` and `gbmlab rockmass analyze` write
+# biaxial tests (3.5 and 35 MPa); then `gbmlab dem compare` and `gbmlab hb fit` write
 # reports/dem_marble/ (replaced). Runs go to RUNS_DIR (default runs/table3); every suite keeps
 # its finished tests, so after an interruption the same command continues where it stopped.
 set -euo pipefail
@@ -30,7 +30,9 @@ $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,
   --out "$runs/granulated_confined" --force
 $gbmlab dem compare --intact "$runs/intact" --granulated "$runs/granulated" \
   --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out reports/dem_marble --force
-# The Section-4 analysis on simulated data: the virtual lab's intact and granulated tables as lab data.
-$gbmlab rockmass analyze --intact "$runs/intact/triaxial.csv" --damaged "$runs/granulated_confined/triaxial.csv" \
-  --out reports/dem_marble/rockmass --force > /dev/null
+# The simulated intact envelope is lab data to the rock-mass commands.
+$gbmlab hb fit "$runs/intact/triaxial.csv" --tension exclude --json > reports/dem_marble/hb_fit_intact.json
+cp "$runs/intact/triaxial.csv" reports/dem_marble/triaxial_intact.csv
+cp "$runs/granulated/triaxial.csv" reports/dem_marble/triaxial_granulated.csv
+cp "$runs/granulated_confined/triaxial.csv" reports/dem_marble/triaxial_granulated_confined_seed1.csv
 echo "gbmlab table3: reports/dem_marble/ (table3.md, envelopes.png, crack pictures); runs in $runs/"
