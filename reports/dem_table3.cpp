@@ -144,6 +144,7 @@ set xlabel 'σ_3 [MPa] (tension tests at σ_3 = -σ_t)'
 set ylabel 'σ_1 at peak [MPa]'
 set key left top box opaque
 set grid
+set offsets graph 0.02, graph 0.04, graph 0.05, 0
 set title 'Virtual lab (2D biaxial for triaxial) against Wombeyan marble'
 plot {}
 unset output
