@@ -1,4 +1,5 @@
 // gbmlab dem compare: the virtual lab's suites beside the paper's Table 3 and the lab envelopes.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -50,6 +51,9 @@ reports::SimulatedMaterial gather(const std::string& material, const fs::path& s
   m.lab = rockmass::read_lab_csv(lab);
   for (int seed = 1; fs::exists(suite / fmt::format("seed{}", seed)); ++seed) {
     const auto dir = suite / fmt::format("seed{}", seed);
+    // Per-seed ratios (sigma_t/UCS) pair the two tests of one specimen, so a seed has both or neither.
+    if (fs::exists(dir / "ucs" / "summary.json") != fs::exists(dir / "tension" / "summary.json"))
+      throw_input_error(dir.string(), 0, "", "has one of the ucs and tension tests but not the other; rerun the suite");
     if (fs::exists(dir / "ucs" / "summary.json")) {
       const auto f = dir / "ucs" / "summary.json";
       const auto j = read_summary(f);
@@ -75,7 +79,7 @@ std::vector<std::pair<std::string, fs::path>> crack_pictures(const std::string& 
     for (const auto& e : fs::directory_iterator(seed1)) {
       const auto name = e.path().filename().string();
       if (name.rfind("biaxial_", 0) != 0 || !fs::exists(e.path() / "cracks.png")) continue;
-      const double s3 = std::stod(name.substr(8));
+      const double s3 = std::strtod(name.c_str() + 8, nullptr);  // biaxial_35MPa -> 35; 0 if not a number
       if (s3 > most) most = s3, confined = e.path();
     }
   if (!confined.empty())
