@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The paper's Table 3 and failure envelopes from the virtual lab (about 90 min on 2 cores): the
+# The paper's Table 3 and failure envelopes from the virtual lab (about 100 min on 2 cores): the
 # Table 1-2 micro-properties on the full 20 x 50 mm specimen, 3 seeds of intact marble (tension,
 # UCS, biaxial 3.5-35 MPa) and of granulated marble (tension, UCS), one seed of granulated
-# biaxial tests (3.5 and 35 MPa); then `gbmlab dem compare` and `gbmlab hb fit` write
+# biaxial tests (3.5, 10, 35 MPa); then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write
 # reports/dem_marble/ (replaced). Runs go to RUNS_DIR (default runs/table3); every suite keeps
 # its finished tests, so after an interruption the same command continues where it stopped.
 set -euo pipefail
@@ -26,13 +26,16 @@ $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --te
 for test in tension ucs; do
   [ -e "$runs/granulated_confined/seed1/$test" ] || cp -r "$runs/granulated/seed1/$test" "$runs/granulated_confined/seed1/"
 done
-$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,35 --tension --seeds 1 \
+$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 \
   --out "$runs/granulated_confined" --force
 $gbmlab dem compare --intact "$runs/intact" --granulated "$runs/granulated" \
   --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out reports/dem_marble --force
-# The simulated intact envelope is lab data to the rock-mass commands.
-$gbmlab hb fit "$runs/intact/triaxial.csv" --tension exclude --json > reports/dem_marble/hb_fit_intact.json
 cp "$runs/intact/triaxial.csv" reports/dem_marble/triaxial_intact.csv
 cp "$runs/granulated/triaxial.csv" reports/dem_marble/triaxial_granulated.csv
 cp "$runs/granulated_confined/triaxial.csv" reports/dem_marble/triaxial_granulated_confined_seed1.csv
+# The simulated tables are lab data to the rock-mass commands: the paper's Section-4 analysis,
+# run on the virtual lab's intact and granulated marble.
+$gbmlab hb fit reports/dem_marble/triaxial_intact.csv --tension exclude --json > reports/dem_marble/hb_fit_intact.json
+$gbmlab rockmass analyze --intact reports/dem_marble/triaxial_intact.csv \
+  --damaged reports/dem_marble/triaxial_granulated_confined_seed1.csv --out reports/dem_marble/rockmass --force > /dev/null
 echo "gbmlab table3: reports/dem_marble/ (table3.md, envelopes.png, crack pictures); runs in $runs/"
