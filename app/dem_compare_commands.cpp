@@ -1,7 +1,6 @@
 // gbmlab dem compare: the virtual lab's suites beside the paper's Table 3 and the lab envelopes.
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include <fmt/format.h>
@@ -9,6 +8,8 @@
 
 #include "app/command.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
+#include "dem/lab_output.hpp"
 #include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"
 
@@ -26,16 +27,6 @@ struct CompareOptions {
   double intact_aim = 0.2, granulated_aim = 0.3;
   bool force = false, no_plot = false;
 };
-
-nlohmann::json read_summary(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw_input_error(file.string(), 0, "", "cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw_input_error(file.string(), 0, "", "not a test summary: {}", e.what());
-  }
-}
 
 double field(const nlohmann::json& j, const fs::path& file, const char* name) {
   if (!j.contains(name) || !j[name].is_number()) throw_input_error(file.string(), 0, name, "missing or not a number");
@@ -56,13 +47,13 @@ reports::SimulatedMaterial gather(const std::string& material, const fs::path& s
       throw_input_error(dir.string(), 0, "", "has one of the ucs and tension tests but not the other; rerun the suite");
     if (fs::exists(dir / "ucs" / "summary.json")) {
       const auto f = dir / "ucs" / "summary.json";
-      const auto j = read_summary(f);
+      const auto j = dem::load_lab_summary(f);
       m.ucs_MPa.push_back(field(j, f, "sigma1_MPa"));
       m.E_GPa.push_back(field(j, f, "E_GPa"));
     }
     if (fs::exists(dir / "tension" / "summary.json")) {
       const auto f = dir / "tension" / "summary.json";
-      m.sigma_t_MPa.push_back(-field(read_summary(f), f, "sigma3_MPa"));
+      m.sigma_t_MPa.push_back(-field(dem::load_lab_summary(f), f, "sigma3_MPa"));
     }
   }
   return m;
@@ -87,11 +78,6 @@ std::vector<std::pair<std::string, fs::path>> crack_pictures(const std::string& 
   return out;
 }
 
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void run_compare(const CompareOptions& o) {
   const bool with_plot = !o.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
@@ -112,7 +98,7 @@ void run_compare(const CompareOptions& o) {
   out.check_writable();
   const auto rows = reports::table3_rows(reports::read_published_table3(o.paper), sims);
   reports::add_dem_comparison(out, rows, sims, with_plot);
-  for (const auto& [name, src] : pictures) out.add(name, file_bytes(src));
+  for (const auto& [name, src] : pictures) out.add(name, read_file(src));
   out.commit();
   if (with_plot) reports::render_dem_comparison_plot(out);
   print(reports::table3_markdown(rows));

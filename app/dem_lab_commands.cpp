@@ -3,7 +3,6 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -217,7 +216,7 @@ void run_suite(const SuiteOptions& o) {
       const fs::path dir = seed_dir / name;
       nlohmann::json summary;
       if (fs::exists(dir / "summary.json")) {
-        std::ifstream(dir / "summary.json") >> summary;
+        summary = load_lab_summary(dir / "summary.json");
         // A kept run must be the run this suite would make, or the table would mix materials or rates.
         const auto kept = (dir / "summary.json").string();
         if (summary.value("material", std::string()) != m.file)

@@ -2,12 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace gbmlab {
 namespace {
@@ -44,11 +43,7 @@ std::optional<double> parse_finite(std::string_view text) {
 }
 
 CsvTable CsvTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path.string(), 0, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path.string());
+  return parse(read_file(path), path.string());
 }
 
 CsvTable CsvTable::parse(std::string_view text, std::string label) {

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "common/csv.hpp"
+#include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/units.hpp"
 
 namespace gbmlab::dem {
@@ -71,6 +73,14 @@ nlohmann::json lab_summary(const LabResult& r, const SpecimenCounts& c, const st
           {"grains", c.grains},
           {"parallel_bonds", c.parallel_bonds},
           {"smooth_joints", c.smooth_joints}};
+}
+
+nlohmann::json load_lab_summary(const std::filesystem::path& file) {
+  try {
+    return nlohmann::json::parse(read_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw_input_error(file.string(), 0, "", "not a test summary: {}", e.what());
+  }
 }
 
 nlohmann::json specimen_summary(const Specimen& s) {

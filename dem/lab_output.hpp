@@ -2,7 +2,8 @@
 // What a specimen or a virtual test writes: CSV and JSON bodies (MPa at this boundary, as every
 // gbmlab table), legacy VTK files ParaView opens, and gnuplot scripts for the pictures (grains
 // and particles like Bahrani et al.'s Figures 6-7; cracks coloured as their Figure 11). Text
-// only: the caller writes the files and runs gnuplot.
+// only: the caller writes the files and runs gnuplot (load_lab_summary reads a summary back).
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,8 @@ namespace gbmlab::dem {
 std::string stress_strain_csv(const LabResult& r);
 std::string cracks_csv(const LabResult& r);
 nlohmann::json lab_summary(const LabResult& r, const SpecimenCounts& c, const std::string& material);
+// Reads a summary.json a test wrote; InputError naming the file when it is missing or not JSON.
+nlohmann::json load_lab_summary(const std::filesystem::path& file);
 nlohmann::json specimen_summary(const Specimen& s);
 
 // Particles (radius, grain) as a point cloud, and the cracks as points with their normal.

@@ -1,15 +1,14 @@
 #include "dem/material.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/units.hpp"
 
 namespace gbmlab::dem {
@@ -171,11 +170,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
 }
 
 MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw_input_error(path.string(), 0, "", "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_material(text.str(), path.string(), overrides);
+  return parse_material(read_file(path), path.string(), overrides);
 }
 
 JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, double thickness, double nx, double ny) {

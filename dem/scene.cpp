@@ -4,13 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/output_files.hpp"
 #include "dem/step.hpp"
 
@@ -251,11 +251,7 @@ Scene parse_scene(const std::string& text, const std::string& label) {
 }
 
 Scene load_scene(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path.string(), 0, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path.string());
+  return parse_scene(read_file(path), path.string());
 }
 
 std::vector<std::string> scene_output_files() { return {"particles.csv", "contacts.csv", "events.csv", "history.csv"}; }
