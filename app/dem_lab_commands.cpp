@@ -18,6 +18,7 @@
 #include "common/units.hpp"
 #include "dem/lab_output.hpp"
 #include "dem/step.hpp"
+#include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"
 
 namespace gbmlab::app {
@@ -252,14 +253,14 @@ void run_suite(const SuiteOptions& o) {
       o.platen_velocity);
   csv += csv_line({"test", "sigma3_MPa", "sigma1_MPa", "E_GPa", "basis", "sigma1_sd_MPa", "n_seeds"});
   for (const auto& [key, values] : results) {
-    double mean = 0, E = 0;
-    for (const auto& [v, e] : values) mean += v / static_cast<double>(values.size()), E += e / static_cast<double>(values.size());
-    double ss = 0;
-    for (const auto& [v, e] : values) ss += (v - mean) * (v - mean);
-    const auto sd = values.size() > 1 ? csv_number(std::sqrt(ss / static_cast<double>(values.size() - 1))) : std::string();
+    std::vector<double> strength, E;
+    for (const auto& [v, e] : values) strength.push_back(v), E.push_back(e);
+    const auto s = reports::seed_stats(strength);
+    const auto sd = s.n > 1 ? csv_number(s.sd) : std::string();
     const bool tension = key.test == "tension";
-    csv += csv_line({key.test, csv_number(tension ? mean : key.sigma3), csv_number(tension ? 0.0 : mean),
-                     tension ? std::string() : csv_number(E), "simulated", sd, std::to_string(values.size())});
+    csv += csv_line({key.test, csv_number(tension ? s.mean : key.sigma3), csv_number(tension ? 0.0 : s.mean),
+                     tension ? std::string() : csv_number(reports::seed_stats(E).mean), "simulated", sd,
+                     std::to_string(s.n)});
   }
   table.add("triaxial.csv", csv);
   table.commit();

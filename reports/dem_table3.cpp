@@ -26,17 +26,6 @@ std::vector<PublishedValue> read_published_table3(const std::filesystem::path& p
 
 namespace {
 
-struct Stats {
-  double mean = 0, sd = 0;
-  std::size_t n = 0;
-};
-
-Stats stats(const std::vector<double>& v) {
-  Stats s{gsl_stats_mean(v.data(), 1, v.size()), 0, v.size()};
-  if (v.size() > 1) s.sd = gsl_stats_sd_m(v.data(), 1, v.size(), s.mean);
-  return s;
-}
-
 std::vector<double> per_seed(const SimulatedMaterial& m, const std::string& property) {
   if (property == "UCS_MPa") return m.ucs_MPa;
   if (property == "E_GPa") return m.E_GPa;
@@ -53,6 +42,13 @@ std::vector<double> per_seed(const SimulatedMaterial& m, const std::string& prop
 
 }  // namespace
 
+SeedStats seed_stats(const std::vector<double>& v) {
+  if (v.empty()) return {};
+  SeedStats s{gsl_stats_mean(v.data(), 1, v.size()), 0, v.size()};
+  if (v.size() > 1) s.sd = gsl_stats_sd_m(v.data(), 1, v.size(), s.mean);
+  return s;
+}
+
 std::vector<Table3Row> table3_rows(const std::vector<PublishedValue>& paper, const std::vector<SimulatedMaterial>& sims) {
   std::vector<Table3Row> rows;
   for (const auto& m : sims) {
@@ -61,7 +57,7 @@ std::vector<Table3Row> table3_rows(const std::vector<PublishedValue>& paper, con
       if (p.material != m.material) continue;
       const auto values = per_seed(m, p.property);
       if (values.empty()) throw_input_error("", 0, m.material, "no simulated {} (no seeds with that test)", p.property);
-      const auto s = stats(values);
+      const auto s = seed_stats(values);
       Table3Row r{m.material, p.property, p.lab, p.paper_gbm, s.mean, s.sd, s.n, s.mean / p.paper_gbm};
       r.aim = p.property == "sigma_t_over_UCS" ? 0.0 : m.aim;
       r.within_aim = r.aim == 0 || std::abs(r.ratio - 1) <= r.aim;

@@ -30,6 +30,13 @@ struct SimulatedMaterial {
   double aim = 0.2;                                 // relative gap to the paper's GBM aimed at
 };
 
+// Mean and sample standard deviation over seeds (0 with one seed), by GSL.
+struct SeedStats {
+  double mean = 0, sd = 0;
+  std::size_t n = 0;
+};
+SeedStats seed_stats(const std::vector<double>& values);
+
 struct Table3Row {
   std::string material, property;
   double lab = 0, paper_gbm = 0;
