@@ -519,19 +519,37 @@ Energy energy(const World& w) {
 }
 
 std::uint64_t state_hash(const World& w) {
+  // Field by field, contact by contact: the hash names the state, not the store's layout, so a
+  // change of layout that keeps the physics keeps the hash.
   std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const std::vector<double>& v) {
-    for (double d : v) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &d, sizeof bits);
-      for (int b = 0; b < 8; ++b) h = (h ^ ((bits >> (8 * b)) & 0xff)) * 1099511628211ull;
-    }
+  auto byte = [&](std::uint64_t bits, int n) {
+    for (int b = 0; b < n; ++b) h = (h ^ ((bits >> (8 * b)) & 0xff)) * 1099511628211ull;
   };
+  auto real = [&](double d) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    byte(bits, 8);
+  };
+  auto integer = [&](std::uint64_t v) { byte(v, 8); };
+  integer(static_cast<std::uint64_t>(w.step));
+  real(w.time);
   const auto& p = w.particles;
+  for (std::size_t q = 0; q < p.size(); ++q) real(p.x[q]), real(p.y[q]), real(p.vx[q]), real(p.vy[q]), real(p.w[q]);
   const auto& c = w.contacts;
-  mix(p.x), mix(p.y), mix(p.vx), mix(p.vy), mix(p.w);
-  mix(c.Fn), mix(c.Fs), mix(c.pb_Fn), mix(c.pb_Fs), mix(c.pb_M);
-  h = (h ^ w.events.size()) * 1099511628211ull;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    integer(c.i[k]), integer(c.j[k]), integer(static_cast<std::uint64_t>(c.model[k])),
+        integer(static_cast<std::uint64_t>(c.bond[k]));
+    real(c.Fn[k]), real(c.Fs[k]), real(c.pb_Fn[k]), real(c.pb_Fs[k]), real(c.pb_M[k]), real(c.sj_gap[k]);
+  }
+  const auto& s = w.walls;
+  for (std::size_t v = 0; v < s.size(); ++v) real(s.x0[v]), real(s.y0[v]), real(s.x1[v]), real(s.y1[v]), real(s.vx[v]), real(s.vy[v]);
+  const auto& wc = w.wall_contacts;
+  for (std::size_t k = 0; k < wc.size(); ++k) integer(wc.particle[k]), integer(wc.wall[k]), real(wc.Fn[k]), real(wc.Fs[k]);
+  for (const auto& e : w.events) {
+    integer(static_cast<std::uint64_t>(e.step)), integer(e.i), integer(e.j);
+    integer(static_cast<std::uint64_t>(e.model)), integer(static_cast<std::uint64_t>(e.mode));
+    real(e.Fn), real(e.Fs), real(e.M);
+  }
   return h;
 }
 

@@ -56,7 +56,9 @@ struct Energy {
 };
 Energy energy(const World& w);
 
-// FNV-1a over positions, velocities, spins and contact forces: equal hashes, equal states.
+// FNV-1a over the whole dynamic state: step, time, particle positions, velocities and spins; every
+// contact's pair, model, bond state, forces, bond loads and joint gap; walls and wall contacts; the
+// break events. Equal hashes, equal states (the golden tests pin it).
 std::uint64_t state_hash(const World& w);
 
 // Velocity (m/s) a wall moves at; may be changed between steps (servo control).

@@ -11,5 +11,5 @@ gbmlab_add_test(app SOURCES app/cli_test.cpp LINK nlohmann_json::nlohmann_json L
 add_dependencies(gbmlab_app_tests gbmlab)
 gbmlab_add_test(dem SOURCES
   dem/laws_test.cpp dem/two_body_test.cpp dem/dynamics_test.cpp dem/lattice_test.cpp dem/determinism_test.cpp
-  dem/scene_test.cpp dem/lab_test.cpp
+  dem/scene_test.cpp dem/lab_test.cpp dem/golden_test.cpp
   LINK Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
