@@ -9,8 +9,8 @@
 
 #include "app/command.hpp"
 #include "common/error.hpp"
-#include "dem/scene.hpp"
-#include "dem/step.hpp"
+#include "dem/engine/scene.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::app {
 namespace {

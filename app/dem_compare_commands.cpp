@@ -9,7 +9,7 @@
 #include "app/command.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
-#include "dem/lab_output.hpp"
+#include "dem/lab/lab_output.hpp"
 #include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"
 

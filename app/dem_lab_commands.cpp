@@ -16,8 +16,8 @@
 #include "common/error.hpp"
 #include "common/output_files.hpp"
 #include "common/units.hpp"
-#include "dem/lab_output.hpp"
-#include "dem/step.hpp"
+#include "dem/lab/lab_output.hpp"
+#include "dem/engine/step.hpp"
 #include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "app/command.hpp"
 #include "common/error.hpp"
-#include "dem/step.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::app {
 void print(const std::string& text) {

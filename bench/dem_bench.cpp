@@ -20,9 +20,9 @@
 #include <omp.h>
 
 #include "common/error.hpp"
-#include "dem/broad_phase.hpp"
-#include "dem/step.hpp"
-#include "dem/world.hpp"
+#include "dem/engine/broad_phase.hpp"
+#include "dem/engine/step.hpp"
+#include "dem/engine/world.hpp"
 
 using namespace gbmlab;
 using namespace gbmlab::dem;
@@ -105,19 +105,16 @@ World build(const Geo& g, bool gbm, double E) {
   for (const auto& [a, b, tag] : g.bonds) {
     const auto i = static_cast<std::uint32_t>(a), j = static_cast<std::uint32_t>(b);
     if (!gbm || tag == 0) {
-      add_parallel_bond(w, i, j, lin, pb);
+      add_contact<ParallelBond>(w, i, j, {lin, pb});
       continue;
     }
     // Grain boundary (Table 2, intact): 0.6 x inherited stiffness; plane normal along the
     // centre line (the .geo file carries no grain polygons).
-    const double RA = g.r[a], RB = g.r[b], A = 2 * std::min(RA, RB);
-    const double kn_lin = linear_kn(w.def.stiffness_convention, lin.E_c, RA, RB, 1.0), kn_pb = bond_kn(pb.E_bar, RA, RB);
     JointDef jd;
     jd.nx = g.x[b] - g.x[a], jd.ny = g.y[b] - g.y[a];
-    jd.kn = inherited_joint_stiffness(0.6, kn_lin, A, kn_pb);
-    jd.ks = inherited_joint_stiffness(0.6, kn_lin / 2.5, A, kn_pb / 2.5);
+    std::tie(jd.kn, jd.ks) = inherited_joint_stiffness({0.6, lin.E_c, lin.kratio, pb.E_bar, pb.kratio}, 1.0, g.r[a], g.r[b], 1.0);
     jd.sigma_b = 5e6, jd.cohesion = 50e6, jd.phi_b_deg = 35;
-    add_smooth_joint(w, i, j, jd);
+    add_contact<SmoothJoint>(w, i, j, jd);
   }
   // Frictionless platens closing at 0.05 m/s each, as the peers' drivers.
   const double kn_wall = linear_kn_wall(lin.E_c, 1.0);

@@ -42,4 +42,9 @@ void require_positive(double value, const std::string& field) {
   if (value <= 0) throw_input_error("", 0, field, "must be positive, got {}", value);
 }
 
+void require_non_negative(double value, const std::string& field) {
+  require_finite(value, field);
+  if (value < 0) throw_input_error("", 0, field, "must not be negative, got {}", value);
+}
+
 }  // namespace gbmlab

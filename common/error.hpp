@@ -42,5 +42,6 @@ template <typename... Args>
 void require_finite(double value, const std::string& field);
 void require_range(double value, double lo, double hi, const std::string& field);
 void require_positive(double value, const std::string& field);
+void require_non_negative(double value, const std::string& field);
 
 }  // namespace gbmlab

@@ -155,8 +155,8 @@ TEST_CASE("settings: bad world definitions are refused with the field name") {
   w.def.damping = 1.2;
   CHECK_THROWS_WITH_AS(prepare(w), "damping: must lie in [0, 1), got 1.2", gbmlab::InputError);
   CHECK_THROWS_AS(add_particle(w, 0, 0, -1, 2700), gbmlab::InputError);
-  CHECK_THROWS_AS(add_linear_contact(w, 0, 7, LinearDef{1e9}), gbmlab::InputError);
-  CHECK_THROWS_AS(add_linear_contact(w, 0, 0, LinearDef{1e9}), gbmlab::InputError);
+  CHECK_THROWS_AS(add_contact<Linear>(w, 0, 7, LinearDef{1e9}), gbmlab::InputError);
+  CHECK_THROWS_AS(add_contact<Linear>(w, 0, 0, LinearDef{1e9}), gbmlab::InputError);
 }
 
 TEST_CASE("density scaling: any timestep is stable, and the static equilibrium is the real one") {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "dem/step.hpp"
-#include "dem/world.hpp"
+#include "dem/engine/step.hpp"
+#include "dem/engine/world.hpp"
 
 namespace gbmlab::dem::testing {
 
@@ -40,7 +40,7 @@ inline Lattice bonded_lattice(int rows, int cols, double R, const LinearDef& lin
                    kDensity);
   auto bond_pair = [&](int r0, int c0, int r1, int c1) {
     if (r1 < 0 || r1 >= rows || c1 < 0 || c1 >= cols) return;
-    add_parallel_bond(L.world, L.at(r0, c0), L.at(r1, c1), lin, bond);
+    add_contact<ParallelBond>(L.world, L.at(r0, c0), L.at(r1, c1), {lin, bond});
   };
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {

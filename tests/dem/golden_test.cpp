@@ -6,9 +6,9 @@
 
 #include <cstdio>
 
-#include "dem/lab.hpp"
-#include "dem/specimen.hpp"
-#include "dem/step.hpp"
+#include "dem/lab/lab.hpp"
+#include "dem/lab/specimen.hpp"
+#include "dem/engine/step.hpp"
 #include "fixtures.hpp"
 
 using namespace gbmlab::dem;

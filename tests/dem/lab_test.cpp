@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "common/error.hpp"
-#include "dem/lab.hpp"
-#include "dem/specimen.hpp"
-#include "dem/step.hpp"
+#include "dem/lab/lab.hpp"
+#include "dem/lab/specimen.hpp"
+#include "dem/engine/step.hpp"
 
 using namespace gbmlab::dem;
 
@@ -73,17 +73,19 @@ TEST_CASE("overlay: inside a grain a parallel bond, across a boundary a smooth j
   std::size_t pb = 0, sj = 0;
   for (std::size_t k = 0; k < w.contacts.size(); ++k) {
     const auto i = w.contacts.i[k], j = w.contacts.j[k];
-    if (w.contacts.model[k] == ContactModel::parallel_bond) {
+    const auto r = w.contacts.row[k];
+    if (w.contacts.model[k] == model_id<ParallelBond>) {
       ++pb;
       CHECK(s.grain[i] == s.grain[j]);
-    } else if (w.contacts.model[k] == ContactModel::smooth_joint) {
+    } else if (w.contacts.model[k] == model_id<SmoothJoint>) {
+      const auto& joints = w.contacts.of<SmoothJoint>();
       ++sj;
       CHECK(s.grain[i] != s.grain[j]);
       const auto [nx, ny] = boundary_normal(s.grains, s.grain[i], s.grain[j]);
-      CHECK(w.contacts.sj_nx[k] * nx + w.contacts.sj_ny[k] * ny == doctest::Approx(1.0));
+      CHECK(joints.nx[r] * nx + joints.ny[r] * ny == doctest::Approx(1.0));
       // 0.6 x inherited (Bahrani et al. Table 2, intact)
-      const double A = w.contacts.sj_A[k], R = std::min(s.r[i], s.r[j]);
-      CHECK(w.contacts.sj_Kn[k] / A == doctest::Approx(0.6 * (60e9 / (2 * R) + 60e9 / (s.r[i] + s.r[j]))).epsilon(1e-12));
+      const double A = joints.A[r], R = std::min(s.r[i], s.r[j]);
+      CHECK(joints.Kn[r] / A == doctest::Approx(0.6 * (60e9 / (2 * R) + 60e9 / (s.r[i] + s.r[j]))).epsilon(1e-12));
     }
   }
   CHECK(pb == c.parallel_bonds);

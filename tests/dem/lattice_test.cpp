@@ -29,13 +29,11 @@ BondDef stiff_bond(double kratio) {
 
 // Pair stiffnesses of the first bond (all pairs are alike).
 void pair_stiffness(const World& w, Moduli& m) {
-  for (std::size_t k = 0; k < w.contacts.size(); ++k)
-    if (w.contacts.model[k] == ContactModel::parallel_bond) {
-      const double A = 2 * w.contacts.pb_R[k] * w.def.thickness;
-      m.kn = w.contacts.kn[k] + w.contacts.pb_kn[k] * A;
-      m.ks = w.contacts.ks[k] + w.contacts.pb_ks[k] * A;
-      return;
-    }
+  const auto& b = w.contacts.of<ParallelBond>();
+  if (b.size() == 0) return;
+  const double A = 2 * b.R_bar[0] * w.def.thickness;
+  m.kn = b.kn[0] + b.kn_bar[0] * A;
+  m.ks = b.ks[0] + b.ks_bar[0] * A;
 }
 
 // Uniaxial compression by equal and opposite forces on the top and bottom rows, sides free,
@@ -143,7 +141,7 @@ TEST_CASE("lattice: an imposed uniaxial strain gives the closed-form stresses an
         const auto q = L.at(r, c);
         imbalance = std::max(imbalance, std::hypot(w.particles.fx[q] - f0x[q], w.particles.fy[q] - f0y[q]));
       }
-    for (std::size_t k = 0; k < w.contacts.size(); ++k) scale = std::max(scale, std::abs(w.contacts.pb_Fn[k]));
+    for (std::size_t k = 0; k < w.contacts.size(); ++k) scale = std::max(scale, std::abs(w.contacts.state(k).bond_Fn));
     CHECK(imbalance < 1e-6 * scale);  // affine with zero spin is equilibrium
   }
 }

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "dem/laws.hpp"
+#include "dem/engine/contact_models.hpp"
 
 using namespace gbmlab::dem;
 
@@ -154,9 +154,18 @@ TEST_CASE("smooth joint: unbonded sliding, dilation Kn tan(psi) per unit plastic
   CHECK(o.state.Fn == doctest::Approx(flat.Kn * 0.5e-6));
 }
 
-TEST_CASE("smooth joint: inherited stiffness per area") {
-  // k_bar = factor (k_lin / A + k_pb): Bahrani et al. intact 0.6, granulated 0.023
-  const double kn_lin = 60e9, A = 2 * 0.12e-3, k_pb = bond_kn(60e9, 0.12e-3, 0.2e-3);
-  CHECK(inherited_joint_stiffness(0.6, kn_lin, A, k_pb) == doctest::Approx(0.6 * (kn_lin / A + k_pb)));
-  CHECK(k_pb == doctest::Approx(60e9 / 0.32e-3));
+TEST_CASE("smooth joint: inherited stiffness per area, by hand for a 0.12 / 0.2 mm pair") {
+  // A = 2 x 0.12 mm x 1 m = 0.24e-3 m^2; pfc4 k_lin = t E_c = 60 GN/m, so k_lin / A = 2.5e14 Pa/m;
+  // k_pb = 60 GPa / 0.32 mm = 1.875e14 Pa/m; intact factor 0.6 -> 0.6 x 4.375e14 = 2.625e14 Pa/m.
+  // Shear with both ratios 2.5: 0.6 x (1e14 + 0.75e14) = 1.05e14 Pa/m.
+  const JointInheritance intact{0.6, 60e9, 2.5, 60e9, 2.5, StiffnessConvention::pfc4};
+  const auto [kn, ks] = inherited_joint_stiffness(intact, 1.0, 0.12e-3, 0.2e-3, 1.0);
+  CHECK(kn == doctest::Approx(2.625e14).epsilon(1e-12));
+  CHECK(ks == doctest::Approx(1.05e14).epsilon(1e-12));
+  // pfc5: k_lin = 2 r_min t E_c / (R_A + R_B) = 45 GN/m -> k_lin / A = 1.875e14; 0.6 x 3.75e14.
+  auto pfc5 = intact;
+  pfc5.convention = StiffnessConvention::pfc5;
+  CHECK(inherited_joint_stiffness(pfc5, 1.0, 0.12e-3, 0.2e-3, 1.0).first == doctest::Approx(2.25e14).epsilon(1e-12));
+  // A larger joint radius (lambda 2) halves the linear share: 0.6 x (1.25e14 + 1.875e14).
+  CHECK(inherited_joint_stiffness(intact, 2.0, 0.12e-3, 0.2e-3, 1.0).first == doctest::Approx(1.875e14).epsilon(1e-12));
 }

@@ -6,7 +6,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "dem/scene.hpp"
+#include "dem/engine/scene.hpp"
 
 using namespace gbmlab;
 using namespace gbmlab::dem;
@@ -53,10 +53,12 @@ TEST_CASE("scene: inherited smooth-joint stiffness follows k_bar = factor (k_n/A
       "normal": [1, 0], "inherit": {"factor": 0.6, "E_c": 60e9, "kratio": 2.5, "E_bar": 60e9, "kratio_bar": 2.5},
       "sigma_b": 5e6, "c_b": 50e6, "phi_b_deg": 35}]})",
                              "s.json");
-  const double A = 2e-3, kn_lin = 60e9, kn_pb = 60e9 / 2e-3;
-  CHECK(s.world.contacts.sj_Kn[0] == doctest::Approx(0.6 * (kn_lin / A + kn_pb) * A));
-  CHECK(s.world.contacts.sj_Ks[0] == doctest::Approx(0.6 * (kn_lin / 2.5 / A + kn_pb / 2.5) * A));
-  CHECK(s.world.contacts.sj_mu[0] == doctest::Approx(std::tan(35 * M_PI / 180)));  // mu defaults to tan(phi_b)
+  // Two 1 mm disks, t = 1 m: A = 2 mm^2 per m, k_n = t E_c = 60 GN/m, k_pb = 60 GPa / 2 mm = 30 PPa/m,
+  // so k_bar = 0.6 (30 + 30) PPa/m = 36 PPa/m and K_n = 72 GN/m; shear: 0.6 (12 + 12) x 2 mm = 28.8 GN/m.
+  const auto& joints = s.world.contacts.of<SmoothJoint>();
+  CHECK(joints.Kn[0] == doctest::Approx(7.2e10).epsilon(1e-12));
+  CHECK(joints.Ks[0] == doctest::Approx(2.88e10).epsilon(1e-12));
+  CHECK(joints.props[joints.prop[0]].mu == doctest::Approx(0.70020753820970977));  // mu defaults to tan(35 deg)
 }
 
 TEST_CASE("scene: a run writes the four outputs with their columns, and refuses to overwrite them") {

@@ -51,7 +51,7 @@ TEST_CASE("two disks: static compression gives F = kn overlap under both stiffne
     const double overlap = -(w.particles.x[1] - w.particles.x[0] - RA - RB);
     const double kn = rule == StiffnessConvention::pfc4 ? E : 2 * RA * E / (RA + RB);
     REQUIRE(w.contacts.size() == 1);
-    CHECK(w.contacts.kn[0] == doctest::Approx(kn));
+    CHECK(w.contacts.of<Linear>().kn[w.contacts.row[0]] == doctest::Approx(kn));
     CHECK(w.contacts.Fn[0] == doctest::Approx(kn * overlap).epsilon(1e-12));
     CHECK(w.particles.fx[0] == doctest::Approx(-kn * overlap));  // A is pushed away from B
     // Slide B sideways: the shear force grows elastically, then stays at mu Fn.
@@ -64,22 +64,22 @@ TEST_CASE("two disks: static compression gives F = kn overlap under both stiffne
 
 TEST_CASE("parallel bond: pulled apart, it breaks at sigma_c A and reports a tensile break") {
   auto w = two_disks(1e-3, 1e-3);
-  add_parallel_bond(w, 0, 1, linear(60e9, 0.5, true), bond());
+  add_contact<ParallelBond>(w, 0, 1, {linear(60e9, 0.5, true), bond()});
   fix_particle(w, 0);
   drive(w, 1e-2, 0, 1e-5);
   REQUIRE(w.events.size() == 1);
   const auto& e = w.events[0];
   CHECK(e.mode == BreakMode::tension);
-  CHECK(e.model == ContactModel::parallel_bond);
+  CHECK(e.model == model_id<ParallelBond>);
   const double A = 2 * 1e-3 * 1.0;
-  const double per_step = w.contacts.pb_kn[0] * A * 1e-2 * w.dt;
+  const double per_step = w.contacts.of<ParallelBond>().kn_bar[0] * A * 1e-2 * w.dt;
   CHECK(-e.Fn == doctest::Approx(150e6 * A).epsilon(per_step / (150e6 * A) + 1e-9));
   CHECK(w.contacts.bond[0] == BondState::broken_tension);
 }
 
 TEST_CASE("parallel bond: pure bending (opposite spins, equal disks) breaks at |M| R/I = sigma_c") {
   auto w = two_disks(1e-3, 1e-3);
-  add_parallel_bond(w, 0, 1, linear(60e9, 0.5, true), bond());
+  add_contact<ParallelBond>(w, 0, 1, {linear(60e9, 0.5, true), bond()});
   prescribe_velocity(w, 0, 0, 0, -2.0);
   prescribe_velocity(w, 1, 0, 0, 2.0);
   prepare(w);
@@ -94,11 +94,11 @@ TEST_CASE("parallel bond: pure bending (opposite spins, equal disks) breaks at |
 
 TEST_CASE("parallel bond: sheared under compression it breaks at c + (Fn/A) tan(phi), in shear") {
   auto w = two_disks(1e-3, 1e-3);
-  add_parallel_bond(w, 0, 1, linear(60e9, 0.5, true), bond());
+  add_contact<ParallelBond>(w, 0, 1, {linear(60e9, 0.5, true), bond()});
   fix_particle(w, 0);
   drive(w, -1e-2, 0, 1e-6);
   REQUIRE(w.events.empty());
-  const double A = 2e-3, Fn = w.contacts.pb_Fn[0];
+  const double A = 2e-3, Fn = w.contacts.state(0).bond_Fn;
   CHECK(Fn > 0);
   prescribe_velocity(w, 1, 0, 1e-2);
   for (int k = 0; k < 400000 && w.events.empty(); ++k) step(w);
@@ -124,7 +124,7 @@ World inclined_pair(double psi_deg, bool bonded) {
   j.mu = 0.5;
   j.psi_deg = psi_deg;
   j.bonded = bonded;
-  add_smooth_joint(w, 0, 1, j);
+  add_contact<SmoothJoint>(w, 0, 1, j);
   fix_particle(w, 0);
   return w;
 }
@@ -136,7 +136,7 @@ TEST_CASE("smooth joint: sliding along the joint plane makes no normal force, un
   drive(w, -1e-3, 0, 1e-7);  // along t_j = (-1, 0)
   const double slid = x_start - w.particles.x[1];
   CHECK(w.contacts.Fn[0] == 0.0);
-  CHECK(w.contacts.Fs[0] == doctest::Approx(-w.contacts.sj_Ks[0] * slid).epsilon(1e-9));
+  CHECK(w.contacts.Fs[0] == doctest::Approx(-w.contacts.of<SmoothJoint>().Ks[0] * slid).epsilon(1e-9));
   // Same motion with a linear contact: moving B along -x shortens the centre line, so it pushes.
   auto lin = two_disks(1e-3, 1e-3);
   lin.particles.x[1] = x_start, lin.particles.y[1] = w.particles.y[1];
@@ -154,14 +154,14 @@ TEST_CASE("smooth joint: with dilation the normal force rises by Kn tan(psi) per
   const double y_start = w.particles.y[1];
   drive(w, 0, -1e-3, 1e-7);  // close the joint along -n_j
   const double Fn0 = w.contacts.Fn[0];
-  CHECK(Fn0 == doctest::Approx(w.contacts.sj_Kn[0] * (y_start - w.particles.y[1])).epsilon(1e-9));
+  CHECK(Fn0 == doctest::Approx(w.contacts.of<SmoothJoint>().Kn[0] * (y_start - w.particles.y[1])).epsilon(1e-9));
   prescribe_velocity(w, 1, -1e-3, 0);
   run(w, 2000);  // past the elastic range: sliding
   const double Fn1 = w.contacts.Fn[0], x1 = w.particles.x[1];
   run(w, 2000);
   const double rate = (w.contacts.Fn[0] - Fn1) / (x1 - w.particles.x[1]);
   // dFn = Kn tan(psi) du_p while the growing cap mu Fn stores du_e = mu dFn / Ks elastically.
-  const double Kn = w.contacts.sj_Kn[0], Ks = w.contacts.sj_Ks[0], t = std::tan(psi * M_PI / 180);
+  const double Kn = w.contacts.of<SmoothJoint>().Kn[0], Ks = w.contacts.of<SmoothJoint>().Ks[0], t = std::tan(psi * M_PI / 180);
   CHECK(rate == doctest::Approx(Kn * t / (1 + 0.5 * Kn * t / Ks)).epsilon(1e-6));
   CHECK(std::abs(w.contacts.Fs[0]) == doctest::Approx(0.5 * w.contacts.Fn[0]).epsilon(1e-3));
 }
@@ -171,8 +171,8 @@ TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear 
   drive(w, 0, 1e-2, 1e-6);  // open along n_j
   REQUIRE(w.events.size() == 1);
   CHECK(w.events[0].mode == BreakMode::tension);
-  CHECK(w.events[0].model == ContactModel::smooth_joint);
-  const double A = w.contacts.sj_A[0];
+  CHECK(w.events[0].model == model_id<SmoothJoint>);
+  const double A = w.contacts.of<SmoothJoint>().A[0];
   CHECK(-w.events[0].Fn / A == doctest::Approx(5e6).epsilon(0.01));
 
   auto s = inclined_pair(0, true);

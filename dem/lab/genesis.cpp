@@ -1,4 +1,4 @@
-#include "dem/genesis.hpp"
+#include "dem/lab/genesis.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
-#include "dem/step.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 
@@ -39,7 +39,7 @@ std::vector<int> contact_counts(const World& w) {
   std::vector<int> n(w.particles.size(), 0);
   const auto& c = w.contacts;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    const bool active = c.model[k] != ContactModel::linear || c.Fn[k] > 0;
+    const bool active = c.model[k] != model_id<Linear> || c.Fn[k] > 0;
     if (active) ++n[c.i[k]], ++n[c.j[k]];
   }
   for (std::size_t k = 0; k < w.wall_contacts.size(); ++k)

@@ -1,9 +1,9 @@
-#include "dem/servo.hpp"
+#include "dem/lab/servo.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "dem/step.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 

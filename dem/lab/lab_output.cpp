@@ -1,4 +1,4 @@
-#include "dem/lab_output.hpp"
+#include "dem/lab/lab_output.hpp"
 
 #include <cmath>
 
@@ -12,7 +12,7 @@
 namespace gbmlab::dem {
 namespace {
 
-const char* location(const BreakEvent& e) { return e.model == ContactModel::smooth_joint ? "inter" : "intra"; }
+const char* location(const BreakEvent& e) { return e.kind == ContactKind::joint ? "inter" : "intra"; }
 const char* mode(const BreakEvent& e) { return e.mode == BreakMode::tension ? "tensile" : "shear"; }
 
 nlohmann::json crack_json(const CrackCounts& c) {
@@ -111,7 +111,7 @@ std::string cracks_vtk(const LabResult& r) {
   for (std::size_t k = 0; k < r.events.size(); ++k) out += fmt::format("1 {}\n", k);
   out += fmt::format("POINT_DATA {}\nSCALARS type int 1\nLOOKUP_TABLE default\n", r.events.size());
   for (const auto& e : r.events)  // 0 inter tensile, 1 inter shear, 2 intra tensile, 3 intra shear
-    out += fmt::format("{}\n", (e.model == ContactModel::smooth_joint ? 0 : 2) + (e.mode == BreakMode::shear ? 1 : 0));
+    out += fmt::format("{}\n", (e.kind == ContactKind::joint ? 0 : 2) + (e.mode == BreakMode::shear ? 1 : 0));
   out += "VECTORS normal double\n";
   for (const auto& e : r.events) out += fmt::format("{} {} 0\n", e.nx, e.ny);
   return out;
@@ -173,7 +173,7 @@ std::string cracks_gnuplot_data(const LabResult& r, double length) {
   std::string out = "# x_mm y_mm dx_mm dy_mm type\n";
   const double h = 0.5 * 1e3 * length;
   for (const auto& e : r.events) {
-    const int type = (e.model == ContactModel::smooth_joint ? 0 : 2) + (e.mode == BreakMode::shear ? 1 : 0);
+    const int type = (e.kind == ContactKind::joint ? 0 : 2) + (e.mode == BreakMode::shear ? 1 : 0);
     out += fmt::format("{} {} {} {} {}\n", 1e3 * e.x - h * -e.ny, 1e3 * e.y - h * e.nx, 2 * h * -e.ny, 2 * h * e.nx, type);
   }
   return out;

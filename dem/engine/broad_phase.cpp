@@ -1,4 +1,4 @@
-#include "dem/broad_phase.hpp"
+#include "dem/engine/broad_phase.hpp"
 
 #include <algorithm>
 #include <cmath>

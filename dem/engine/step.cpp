@@ -1,4 +1,4 @@
-#include "dem/step.hpp"
+#include "dem/engine/step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
-#include "dem/broad_phase.hpp"
-#include "dem/detail/contact_columns.hpp"
+#include "dem/engine/broad_phase.hpp"
 
 namespace gbmlab::dem {
 namespace {
@@ -46,6 +45,60 @@ void closest_on_segment(double x0, double y0, double x1, double y1, double px, d
   qy = y0 + s * ey;
 }
 
+// The contact store after a broad-phase merge: contact k of the result is the old contact
+// source[k], or a new linear contact (source[k] == kNew) for the next of the fresh pair keys.
+// Shared columns and every model's table are gathered into the new contact order.
+constexpr std::size_t kNew = std::numeric_limits<std::size_t>::max();
+
+ContactStore merged_contacts(World& w, const std::vector<std::size_t>& source, const std::vector<std::uint64_t>& fresh) {
+  auto& c = w.contacts;
+  const auto& p = w.particles;
+  const auto n = static_cast<std::uint32_t>(source.size());
+  ContactStore merged;
+  std::vector<std::uint32_t> shared(n);
+  const auto zero = static_cast<std::uint32_t>(c.size());  // a default row to gather new contacts from
+  bool has_new = false;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    shared[k] = source[k] == kNew ? zero : static_cast<std::uint32_t>(source[k]);
+    has_new |= source[k] == kNew;
+  }
+  if (has_new) detail::append_row(c, ContactColumns::columns);
+  detail::gather_rows<ContactColumns>(c, merged, ContactColumns::columns, shared);
+  for (std::uint32_t k = 0, f = 0; k < n; ++k) {
+    if (source[k] != kNew) continue;
+    merged.i[k] = key_i(fresh[f]);
+    merged.j[k] = key_j(fresh[f++]);
+    merged.model[k] = model_id<Linear>;
+    merged.bond[k] = BondState::none;
+  }
+  for_each_model([&]<typename M>() {
+    auto& old_table = c.of<M>();
+    auto& table = merged.of<M>();
+    table.props = std::move(old_table.props);
+    std::vector<std::uint32_t> rows, contacts;
+    const auto blank = static_cast<std::uint32_t>(old_table.size());
+    bool blank_needed = false;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (merged.model[k] != model_id<M>) continue;
+      rows.push_back(source[k] == kNew ? blank : c.row[source[k]]);
+      blank_needed |= source[k] == kNew;
+      contacts.push_back(k);
+    }
+    if (blank_needed) detail::append_row(old_table, M::Table::columns);
+    detail::gather_rows(old_table, table, M::Table::columns, rows);
+    for (std::uint32_t r = 0; r < contacts.size(); ++r) {
+      const std::uint32_t k = contacts[r];
+      table.contact[r] = k;
+      merged.row[k] = r;
+      if constexpr (std::is_same_v<M, Linear>)
+        if (source[k] == kNew)
+          Linear::init(table, r, w.def.new_contacts,
+                       {p.radius[merged.i[k]], p.radius[merged.j[k]], w.def.thickness, w.def.stiffness_convention});
+    }
+  });
+  return merged;
+}
+
 void rebuild(World& w) {
   auto& p = w.particles;
   auto& c = w.contacts;
@@ -69,7 +122,6 @@ void rebuild(World& w) {
   std::vector<std::uint64_t> fresh;
   source.reserve(candidates.size() + c.size());
   std::size_t a = 0, b = 0;
-  constexpr std::size_t kNew = std::numeric_limits<std::size_t>::max();
   while (a < order.size() || b < candidates.size()) {
     const std::uint64_t ka = a < order.size() ? pair_key(c.i[order[a]], c.j[order[a]]) : ~0ull;
     const std::uint64_t kb = b < candidates.size() ? candidates[b] : ~0ull;
@@ -78,38 +130,16 @@ void rebuild(World& w) {
       ++b;
     } else if (ka < kb) {
       const std::size_t k = order[a++];
-      if (c.model[k] != ContactModel::linear && !(c.model[k] == ContactModel::parallel_bond && c.bond[k] != BondState::intact))
-        source.push_back(k);
+      bool kept = false;
+      visit_model(c.model[k], [&]<typename M>() { kept = M::kept_apart(c.bond[k]); });
+      if (kept) source.push_back(k);
     } else {
       source.push_back(kNew);
       fresh.push_back(kb);
       ++b;
     }
   }
-  std::vector<std::size_t> gather(source.size());
-  const std::size_t old_size = c.size();
-  bool has_new = false;
-  for (std::size_t k = 0; k < source.size(); ++k) {
-    gather[k] = source[k] == kNew ? old_size : source[k];
-    has_new |= source[k] == kNew;
-  }
-  if (has_new) detail::append_contact(c);  // one zero entry to gather new contacts from
-  ContactStore merged = detail::gather_contacts(c, gather);
-  std::size_t f = 0;
-  for (std::size_t k = 0; k < source.size(); ++k) {
-    if (source[k] != kNew) continue;
-    const std::uint64_t key = fresh[f++];
-    merged.i[k] = key_i(key);
-    merged.j[k] = key_j(key);
-    merged.model[k] = ContactModel::linear;
-    merged.bond[k] = BondState::none;
-    const auto lp = linear_params(w, w.def.new_contacts, p.radius[merged.i[k]], p.radius[merged.j[k]]);
-    merged.kn[k] = lp.kn;
-    merged.ks[k] = lp.ks;
-    merged.mu[k] = lp.mu;
-    merged.incremental[k] = lp.incremental;
-  }
-  c = std::move(merged);
+  c = merged_contacts(w, source, fresh);
 
   // Wall contacts: particles within reach of each wall, sorted by (particle, wall).
   auto& wc = w.wall_contacts;
@@ -209,77 +239,12 @@ bool moved_beyond_skin(const World& w) {
 
 // ---------------------------------------------------------------- forces
 
+// Every model's kernel over its own rows, all in one parallel region (each loop is an
+// `omp for nowait`): a contact writes only its own slots.
 void contact_forces(World& w, double dt) {
-  const auto& p = w.particles;
-  auto& c = w.contacts;
-  const double t = w.def.thickness;
-  const std::size_t nc = c.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < nc; ++k) {
-    const std::uint32_t a = c.i[k], b = c.j[k];
-    const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
-    const double d = std::sqrt(dx * dx + dy * dy);
-    const double nx = d > 0 ? dx / d : 1.0, ny = d > 0 ? dy / d : 0.0;
-    const double gap = d - p.radius[a] - p.radius[b];
-    // Lever arms to the contact point, placed mid-overlap (spec 0): r_A = L_A n, r_B = -L_B n.
-    const double LA = p.radius[a] + 0.5 * gap, LB = p.radius[b] + 0.5 * gap;
-    const double dUx = (p.vx[b] + p.w[b] * LB * ny - (p.vx[a] - p.w[a] * LA * ny)) * dt;
-    const double dUy = (p.vy[b] - p.w[b] * LB * nx - (p.vy[a] + p.w[a] * LA * nx)) * dt;
-    const double rotation = (p.w[b] - p.w[a]) * dt;
-    c.out_break[k] = BreakMode::none;
-
-    if (c.model[k] == ContactModel::smooth_joint) {
-      const double jx = c.sj_nx[k], jy = c.sj_ny[k];
-      const Increment inc{-(dUx * jx + dUy * jy), -dUx * jy + dUy * jx, rotation};
-      const JointParams jp{c.sj_Kn[k], c.sj_Ks[k], c.sj_A[k], c.sj_sigma_b[k], c.sj_cohesion[k], c.sj_tan_phi_b[k],
-                           c.sj_mu[k], c.sj_tan_psi[k]};
-      const auto u = smooth_joint(jp, {c.Fn[k], c.Fs[k], c.sj_gap[k], c.bond[k] == BondState::intact}, inc);
-      c.Fn[k] = u.state.Fn;
-      c.Fs[k] = u.state.Fs;
-      c.sj_gap[k] = u.state.gap;
-      if (u.broke != BreakMode::none) {
-        c.out_break[k] = u.broke;
-        c.pb_Fn[k] = u.Fn_at_break;  // parked for collect_breaks (a joint has no bond columns of its own)
-        c.pb_Fs[k] = u.Fs_at_break;
-      }
-      const double fx = u.state.Fn * jx - u.state.Fs * jy, fy = u.state.Fn * jy + u.state.Fs * jx;
-      const double cross = nx * fy - ny * fx;  // n x F
-      c.out_fx[k] = fx;
-      c.out_fy[k] = fy;
-      c.out_mA[k] = -LA * cross;
-      c.out_mB[k] = -LB * cross;
-      continue;
-    }
-
-    const Increment inc{-(dUx * nx + dUy * ny), -dUx * ny + dUy * nx, rotation};
-    const LinearParams lp{c.kn[k], c.ks[k], c.mu[k], c.incremental[k] != 0};
-    const auto lin = linear_contact(lp, {c.Fn[k], c.Fs[k]}, gap, inc);
-    c.Fn[k] = lin.Fn;
-    c.Fs[k] = lin.Fs;
-    double Fn = lin.Fn, Fs = lin.Fs, M = 0;
-    if (c.model[k] == ContactModel::parallel_bond && c.bond[k] == BondState::intact) {
-      const BondParams bp{c.pb_kn[k],      c.pb_ks[k],      c.pb_R[k],  t, c.pb_sigma_c[k], c.pb_cohesion[k],
-                          c.pb_tan_phi[k], c.pb_beta[k]};
-      const auto u = parallel_bond(bp, {c.pb_Fn[k], c.pb_Fs[k], c.pb_M[k]}, inc);
-      if (u.broke != BreakMode::none) {
-        c.out_break[k] = u.broke;
-        c.pb_Fn[k] = u.at_break.Fn;  // read by collect_breaks, then cleared
-        c.pb_Fs[k] = u.at_break.Fs;
-        c.pb_M[k] = u.at_break.M;
-      } else {
-        c.pb_Fn[k] = u.force.Fn;
-        c.pb_Fs[k] = u.force.Fs;
-        c.pb_M[k] = u.force.M;
-        Fn += u.force.Fn;
-        Fs += u.force.Fs;
-        M = u.force.M;
-      }
-    }
-    c.out_fx[k] = Fn * nx - Fs * ny;
-    c.out_fy[k] = Fn * ny + Fs * nx;
-    c.out_mA[k] = -LA * Fs - M;
-    c.out_mB[k] = -LB * Fs + M;
-  }
+  ForcePass f{w.particles, w.contacts, dt, w.def.thickness};
+#pragma omp parallel
+  for_each_model([&]<typename M>() { M::forces(f, w.contacts.of<M>()); });
 }
 
 void wall_forces(World& w, double dt) {
@@ -338,19 +303,17 @@ void sum_forces(World& w) {
 
 void collect_breaks(World& w) {
   auto& c = w.contacts;
+  const auto& p = w.particles;
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c.out_break[k] == BreakMode::none) continue;
-    const bool tension = c.out_break[k] == BreakMode::tension;
-    const auto& p = w.particles;
     const auto a = c.i[k], b = c.j[k];
     const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], d = std::hypot(dx, dy);
     const double gap = d - p.radius[a] - p.radius[b], s = d > 0 ? (p.radius[a] + 0.5 * gap) / d : 0.5;
-    const bool joint = c.model[k] == ContactModel::smooth_joint;
-    w.events.push_back({w.step, w.time, a, b, c.model[k], c.out_break[k], c.pb_Fn[k], c.pb_Fs[k],
-                        joint ? 0.0 : c.pb_M[k], p.x[a] + s * dx, p.y[a] + s * dy, joint ? c.sj_nx[k] : dx / d,
-                        joint ? c.sj_ny[k] : dy / d});
-    c.bond[k] = tension ? BondState::broken_tension : BondState::broken_shear;
-    c.pb_Fn[k] = c.pb_Fs[k] = c.pb_M[k] = 0;
+    BreakEvent e{w.step, w.time, a, b, c.model[k], model_kind(c.model[k]), c.out_break[k], 0, 0, 0,
+                 p.x[a] + s * dx, p.y[a] + s * dy, dx / d, dy / d};
+    visit_model(c.model[k], [&]<typename M>() { M::on_break(c.of<M>(), c.row[k], e); });
+    w.events.push_back(e);
+    c.bond[k] = c.out_break[k] == BreakMode::tension ? BondState::broken_tension : BondState::broken_shear;
   }
 }
 
@@ -451,28 +414,17 @@ void stiffness_sums(const World& w, std::vector<double>& k_tran, std::vector<dou
   k_rot.assign(p.size(), 0.0);
   for (std::uint32_t q = 0; q < p.size(); ++q) {
     const double R2 = p.radius[q] * p.radius[q];
-    double kt = 0, kr = 0;
+    StiffnessSum s;
     for (std::uint32_t e = nb.offset[q]; e < nb.offset[q + 1]; ++e) {
       const std::uint32_t k = nb.contact[e];
-      if (c.model[k] == ContactModel::smooth_joint) {
-        kt += c.sj_Kn[k] + c.sj_Ks[k];
-        kr += c.sj_Ks[k] * R2;
-        continue;
-      }
-      kt += c.kn[k] + c.ks[k];
-      kr += c.ks[k] * R2;
-      if (c.model[k] == ContactModel::parallel_bond && c.bond[k] == BondState::intact) {
-        const BondParams bp{c.pb_kn[k], c.pb_ks[k], c.pb_R[k], t};
-        kt += (c.pb_kn[k] + c.pb_ks[k]) * bp.area();
-        kr += c.pb_kn[k] * bp.inertia() + c.pb_ks[k] * bp.area() * R2;
-      }
+      visit_model(c.model[k], [&]<typename M>() { M::add_stiffness(c.of<M>(), c.row[k], c.bond[k], R2, t, s); });
     }
     for (std::uint32_t k = nb.wall_offset[q]; k < nb.wall_offset[q + 1]; ++k) {
       const auto v = w.wall_contacts.wall[k];
-      kt += w.walls.kn[v] + w.walls.ks[v];
-      kr += w.walls.ks[v] * R2;
+      s.k_tran += w.walls.kn[v] + w.walls.ks[v];
+      s.k_rot += w.walls.ks[v] * R2;
     }
-    k_tran[q] = kt, k_rot[q] = kr;
+    k_tran[q] = s.k_tran, k_rot[q] = s.k_rot;
   }
 }
 
@@ -499,22 +451,13 @@ Energy energy(const World& w) {
   for (std::size_t q = 0; q < p.size(); ++q)
     if (p.kind[q] != ParticleKind::fixed)
       e.kinetic += 0.5 * p.mass[q] * (p.vx[q] * p.vx[q] + p.vy[q] * p.vy[q]) + 0.5 * p.inertia[q] * p.w[q] * p.w[q];
-  auto spring = [](double F, double k) { return k > 0 ? 0.5 * F * F / k : 0.0; };
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.model[k] == ContactModel::smooth_joint) {
-      e.strain += spring(c.Fn[k], c.sj_Kn[k]) + spring(c.Fs[k], c.sj_Ks[k]);
-      continue;
-    }
-    e.strain += spring(c.Fn[k], c.kn[k]) + spring(c.Fs[k], c.ks[k]);
-    if (c.model[k] == ContactModel::parallel_bond && c.bond[k] == BondState::intact) {
-      const BondParams bp{c.pb_kn[k], c.pb_ks[k], c.pb_R[k], w.def.thickness};
-      e.strain += spring(c.pb_Fn[k], c.pb_kn[k] * bp.area()) + spring(c.pb_Fs[k], c.pb_ks[k] * bp.area()) +
-                  spring(c.pb_M[k], c.pb_kn[k] * bp.inertia());
-    }
-  }
+  for (std::size_t k = 0; k < c.size(); ++k)
+    visit_model(c.model[k], [&]<typename M>() {
+      M::add_energy(c.of<M>(), c.row[k], c.bond[k], c.Fn[k], c.Fs[k], w.def.thickness, e.strain);
+    });
   const auto& wc = w.wall_contacts;
   for (std::size_t k = 0; k < wc.size(); ++k)
-    e.strain += spring(wc.Fn[k], w.walls.kn[wc.wall[k]]) + spring(wc.Fs[k], w.walls.ks[wc.wall[k]]);
+    e.strain += spring_energy(wc.Fn[k], w.walls.kn[wc.wall[k]]) + spring_energy(wc.Fs[k], w.walls.ks[wc.wall[k]]);
   return e;
 }
 
@@ -537,9 +480,9 @@ std::uint64_t state_hash(const World& w) {
   for (std::size_t q = 0; q < p.size(); ++q) real(p.x[q]), real(p.y[q]), real(p.vx[q]), real(p.vy[q]), real(p.w[q]);
   const auto& c = w.contacts;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    integer(c.i[k]), integer(c.j[k]), integer(static_cast<std::uint64_t>(c.model[k])),
-        integer(static_cast<std::uint64_t>(c.bond[k]));
-    real(c.Fn[k]), real(c.Fs[k]), real(c.pb_Fn[k]), real(c.pb_Fs[k]), real(c.pb_M[k]), real(c.sj_gap[k]);
+    integer(c.i[k]), integer(c.j[k]), integer(c.model[k]), integer(static_cast<std::uint64_t>(c.bond[k]));
+    const auto s = c.state(k);
+    real(c.Fn[k]), real(c.Fs[k]), real(s.bond_Fn), real(s.bond_Fs), real(s.bond_M), real(s.gap);
   }
   const auto& s = w.walls;
   for (std::size_t v = 0; v < s.size(); ++v) real(s.x0[v]), real(s.y0[v]), real(s.x1[v]), real(s.y1[v]), real(s.vx[v]), real(s.vy[v]);
@@ -547,7 +490,7 @@ std::uint64_t state_hash(const World& w) {
   for (std::size_t k = 0; k < wc.size(); ++k) integer(wc.particle[k]), integer(wc.wall[k]), real(wc.Fn[k]), real(wc.Fs[k]);
   for (const auto& e : w.events) {
     integer(static_cast<std::uint64_t>(e.step)), integer(e.i), integer(e.j);
-    integer(static_cast<std::uint64_t>(e.model)), integer(static_cast<std::uint64_t>(e.mode));
+    integer(e.model), integer(static_cast<std::uint64_t>(e.mode));
     real(e.Fn), real(e.Fs), real(e.M);
   }
   return h;

@@ -1,4 +1,4 @@
-#include "dem/lab.hpp"
+#include "dem/lab/lab.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +9,8 @@
 #include <omp.h>
 
 #include "common/error.hpp"
-#include "dem/servo.hpp"
-#include "dem/step.hpp"
+#include "dem/lab/servo.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 
@@ -26,7 +26,7 @@ const char* lab_test_name(LabTest t) {
 CrackCounts classify(std::span<const BreakEvent> events) {
   CrackCounts c;
   for (const auto& e : events) {
-    const bool inter = e.model == ContactModel::smooth_joint, tensile = e.mode == BreakMode::tension;
+    const bool inter = e.kind == ContactKind::joint, tensile = e.mode == BreakMode::tension;
     (inter ? (tensile ? c.inter_tensile : c.inter_shear) : (tensile ? c.intra_tensile : c.intra_shear))++;
   }
   return c;

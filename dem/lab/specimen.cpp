@@ -1,4 +1,4 @@
-#include "dem/specimen.hpp"
+#include "dem/lab/specimen.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "dem/broad_phase.hpp"
-#include "dem/step.hpp"
+#include "dem/engine/broad_phase.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 
@@ -75,9 +75,9 @@ World build_world(const Specimen& s, const MaterialDef& m) {
   lin.incremental = true;  // bonded pairs: the linear force starts from zero with the bond (spec 1.1)
   for (const auto& b : s.bonds) {
     if (b.boundary)
-      add_smooth_joint(w, b.i, b.j, grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny));
+      add_contact<SmoothJoint>(w, b.i, b.j, grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny));
     else
-      add_parallel_bond(w, b.i, b.j, lin, m.bond);
+      add_contact<ParallelBond>(w, b.i, b.j, {lin, m.bond});
   }
   return w;
 }

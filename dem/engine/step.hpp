@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/world.hpp"
+#include "dem/engine/world.hpp"
 
 namespace gbmlab::dem {
 

@@ -1,4 +1,4 @@
-#include "dem/scene.hpp"
+#include "dem/engine/scene.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "common/output_files.hpp"
-#include "dem/step.hpp"
+#include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 namespace {
@@ -135,7 +135,7 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
   const auto model = f.text("model", "");
   if (model == "linear") {
     const auto lin = linear_def(f, false);
-    f.within([&] { return add_linear_contact(s.world, i, jj, lin); });
+    f.within([&] { return add_contact<Linear>(s.world, i, jj, lin); });
   } else if (model == "parallel_bond") {
     const auto lin = linear_def(f, true);
     BondDef b;
@@ -146,7 +146,7 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
     b.phi_deg = f.number("phi_deg", 0.0);
     b.lambda = f.number("lambda", 1.0);
     b.beta = f.number("beta", 1.0);
-    f.within([&] { return add_parallel_bond(s.world, i, jj, lin, b); });
+    f.within([&] { return add_contact<ParallelBond>(s.world, i, jj, {lin, b}); });
   } else if (model == "smooth_joint") {
     JointDef d;
     std::tie(d.nx, d.ny) = f.pair("normal");
@@ -155,15 +155,15 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
       // Stiffness of the linear contact + parallel bond this joint replaces (Bahrani et al. 3.4).
       if (f.has("kn") || f.has("ks")) f.fail("inherit", "give either kn and ks or inherit, not both");
       const Fields h(j.at("inherit"), f.path("inherit"), s.file, {"factor", "E_c", "kratio", "E_bar", "kratio_bar"});
-      const double RA = s.world.particles.radius[i], RB = s.world.particles.radius[jj];
-      const double A = 2 * d.lambda * std::min(RA, RB) * s.world.def.thickness;
-      const double factor = h.number("factor", 1.0), kratio = h.number("kratio", 1.0);
-      const double kratio_bar = h.number("kratio_bar", 1.0);
-      if (!(factor > 0) || !(kratio > 0) || !(kratio_bar > 0)) h.fail("", "factor, kratio and kratio_bar must be positive");
-      const double kn_lin = linear_kn(s.world.def.stiffness_convention, h.number("E_c"), RA, RB, s.world.def.thickness);
-      const double kn_pb = bond_kn(h.number("E_bar"), RA, RB);
-      d.kn = inherited_joint_stiffness(factor, kn_lin, A, kn_pb);
-      d.ks = inherited_joint_stiffness(factor, kn_lin / kratio, A, kn_pb / kratio_bar);
+      JointInheritance from;
+      from.factor = h.number("factor", 1.0), from.kratio = h.number("kratio", 1.0);
+      from.kratio_bar = h.number("kratio_bar", 1.0);
+      if (!(from.factor > 0) || !(from.kratio > 0) || !(from.kratio_bar > 0))
+        h.fail("", "factor, kratio and kratio_bar must be positive");
+      from.E_c = h.number("E_c"), from.E_bar = h.number("E_bar");
+      from.convention = s.world.def.stiffness_convention;
+      std::tie(d.kn, d.ks) = inherited_joint_stiffness(from, d.lambda, s.world.particles.radius[i],
+                                                       s.world.particles.radius[jj], s.world.def.thickness);
     } else {
       d.kn = f.number("kn");
       d.ks = f.number("ks");
@@ -174,7 +174,7 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
     d.psi_deg = f.number("psi_deg", 0.0);
     d.mu = f.optional_number("mu");
     d.bonded = f.boolean("bonded", true);
-    f.within([&] { return add_smooth_joint(s.world, i, jj, d); });
+    f.within([&] { return add_contact<SmoothJoint>(s.world, i, jj, d); });
   } else {
     f.fail("model", "must be \"linear\", \"parallel_bond\" or \"smooth_joint\"");
   }
@@ -258,15 +258,6 @@ std::vector<std::string> scene_output_files() { return {"particles.csv", "contac
 
 namespace {
 
-const char* model_name(ContactModel m) {
-  switch (m) {
-    case ContactModel::linear: return "linear";
-    case ContactModel::parallel_bond: return "parallel_bond";
-    case ContactModel::smooth_joint: return "smooth_joint";
-  }
-  return "?";
-}
-
 const char* state_name(const ContactStore& c, std::size_t k) {
   switch (c.bond[k]) {
     case BondState::intact: return "bonded";
@@ -274,7 +265,7 @@ const char* state_name(const ContactStore& c, std::size_t k) {
     case BondState::broken_shear: return "broken_shear";
     case BondState::none: break;
   }
-  return c.model[k] == ContactModel::smooth_joint ? "unbonded" : "active";
+  return model_kind(c.model[k]) == ContactKind::joint ? "unbonded" : "active";
 }
 
 std::string event_line(const BreakEvent& e) {
@@ -320,11 +311,10 @@ std::string contacts_csv(const World& w) {
   std::string out = csv_line({"i", "j", "model", "state", "Fn_N", "Fs_N", "M_Nm"});
   for (std::size_t k = 0; k < c.size(); ++k) {
     // Linear candidates that are not touching carry nothing: left out.
-    if (c.model[k] == ContactModel::linear && c.Fn[k] == 0 && c.Fs[k] == 0) continue;
-    const bool pb = c.model[k] == ContactModel::parallel_bond;
+    if (c.model[k] == model_id<Linear> && c.Fn[k] == 0 && c.Fs[k] == 0) continue;
+    const auto s = c.state(k);
     out += csv_line({std::to_string(c.i[k]), std::to_string(c.j[k]), model_name(c.model[k]), state_name(c, k),
-                     csv_number(c.Fn[k] + (pb ? c.pb_Fn[k] : 0.0)), csv_number(c.Fs[k] + (pb ? c.pb_Fs[k] : 0.0)),
-                     csv_number(pb ? c.pb_M[k] : 0.0)});
+                     csv_number(c.Fn[k] + s.bond_Fn), csv_number(c.Fs[k] + s.bond_Fs), csv_number(s.bond_M)});
   }
   return out;
 }

@@ -1,4 +1,4 @@
-#include "dem/grains.hpp"
+#include "dem/lab/grains.hpp"
 
 #include <cmath>
 #include <map>

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "dem/genesis.hpp"
-#include "dem/grains.hpp"
-#include "dem/material.hpp"
+#include "dem/lab/genesis.hpp"
+#include "dem/lab/grains.hpp"
+#include "dem/lab/material.hpp"
 
 namespace gbmlab::dem {
 

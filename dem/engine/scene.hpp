@@ -12,7 +12,7 @@
 #include <functional>
 #include <string>
 
-#include "dem/world.hpp"
+#include "dem/engine/world.hpp"
 
 namespace gbmlab::dem {
 

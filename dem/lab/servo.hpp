@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/world.hpp"
+#include "dem/engine/world.hpp"
 
 namespace gbmlab::dem {
 

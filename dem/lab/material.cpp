@@ -1,4 +1,4 @@
-#include "dem/material.hpp"
+#include "dem/lab/material.hpp"
 
 #include <cmath>
 #include <set>
@@ -174,13 +174,11 @@ MaterialDef load_material(const std::filesystem::path& path, const std::vector<s
 }
 
 JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, double thickness, double nx, double ny) {
-  const double A = 2 * m.bond.lambda * std::min(R_A, R_B) * thickness;
-  const double kn_lin = linear_kn(m.convention, m.contact.E_c, R_A, R_B, thickness);
-  const double kn_pb = bond_kn(m.bond.E_bar, R_A, R_B);
+  const JointInheritance from{m.joint.stiffness_factor, m.contact.E_c, m.contact.kratio, m.bond.E_bar, m.bond.kratio,
+                              m.convention};
   JointDef d;
   d.nx = nx, d.ny = ny;
-  d.kn = inherited_joint_stiffness(m.joint.stiffness_factor, kn_lin, A, kn_pb);
-  d.ks = inherited_joint_stiffness(m.joint.stiffness_factor, kn_lin / m.contact.kratio, A, kn_pb / m.bond.kratio);
+  std::tie(d.kn, d.ks) = inherited_joint_stiffness(from, m.bond.lambda, R_A, R_B, thickness);
   d.sigma_b = m.joint.sigma_b;
   d.cohesion = m.joint.cohesion;
   d.phi_b_deg = m.joint.coulomb_bond ? m.joint.phi_b_deg : 0.0;

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dem/lab.hpp"
-#include "dem/specimen.hpp"
+#include "dem/lab/lab.hpp"
+#include "dem/lab/specimen.hpp"
 
 namespace gbmlab::dem {
 

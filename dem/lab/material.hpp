@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/world.hpp"
+#include "dem/engine/world.hpp"
 
 namespace gbmlab::dem {
 
