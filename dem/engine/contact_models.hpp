@@ -11,6 +11,7 @@
 #include "dem/engine/contacts.hpp"
 #include "dem/engine/models/linear.hpp"
 #include "dem/engine/models/parallel_bond.hpp"
+#include "dem/engine/models/rough_joint.hpp"
 #include "dem/engine/models/smooth_joint.hpp"
 
 namespace gbmlab::dem {
@@ -22,7 +23,7 @@ struct ModelList {
 };
 
 // ---- registration: the models, in the order of their ids (Linear first: the broad phase's contact)
-using ContactModels = ModelList<Linear, ParallelBond, SmoothJoint>;
+using ContactModels = ModelList<Linear, ParallelBond, SmoothJoint, RoughJoint>;
 
 namespace detail {
 template <typename Target, typename List>

@@ -89,6 +89,7 @@ struct StiffnessSum {
 struct ContactState {
   double bond_Fn = 0, bond_Fs = 0, bond_M = 0;  // [N], [N], [N m] of a parallel bond
   double gap = 0;                               // [m] opening of an unbonded joint
+  double slip = 0;                              // [m] accumulated plastic slip of a wearing joint
 };
 
 // A bond or joint failure, reported by the step in contact order.

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -120,11 +121,60 @@ LinearDef linear_def(const Fields& f, bool incremental_default) {
   return d;
 }
 
+// The keys each contact model takes besides i, j and model.
+const std::map<std::string, std::set<std::string>>& model_keys() {
+  static const std::set<std::string> joint{"normal", "kn", "ks", "inherit", "sigma_b", "c_b", "phi_b_deg", "lambda", "bonded"};
+  static const std::map<std::string, std::set<std::string>> keys = [] {
+    std::map<std::string, std::set<std::string>> k;
+    k["linear"] = kLinearKeys;
+    k["parallel_bond"] = kLinearKeys;
+    k["parallel_bond"].insert({"E_bar", "kratio_bar", "sigma_c", "c", "phi_deg", "lambda", "beta"});
+    k["smooth_joint"] = joint;
+    k["smooth_joint"].insert({"mu", "psi_deg"});
+    k["rough_joint"] = joint;
+    k["rough_joint"].insert({"phi_r_deg", "i_deg", "sigma_T", "u_c"});
+    return k;
+  }();
+  return keys;
+}
+
+JointDef joint_def(const Fields& f, const json& j, const Scene& s, std::uint32_t i, std::uint32_t jj) {
+  JointDef d;
+  std::tie(d.nx, d.ny) = f.pair("normal");
+  d.lambda = f.number("lambda", 1.0);
+  if (f.has("inherit")) {
+    // Stiffness of the linear contact + parallel bond this joint replaces (Bahrani et al. 3.4).
+    if (f.has("kn") || f.has("ks")) f.fail("inherit", "give either kn and ks or inherit, not both");
+    const Fields h(j.at("inherit"), f.path("inherit"), s.file, {"factor", "E_c", "kratio", "E_bar", "kratio_bar"});
+    JointInheritance from;
+    from.factor = h.number("factor", 1.0), from.kratio = h.number("kratio", 1.0);
+    from.kratio_bar = h.number("kratio_bar", 1.0);
+    if (!(from.factor > 0) || !(from.kratio > 0) || !(from.kratio_bar > 0))
+      h.fail("", "factor, kratio and kratio_bar must be positive");
+    from.E_c = h.number("E_c"), from.E_bar = h.number("E_bar");
+    from.convention = s.world.def.stiffness_convention;
+    std::tie(d.kn, d.ks) = inherited_joint_stiffness(from, d.lambda, s.world.particles.radius[i],
+                                                     s.world.particles.radius[jj], s.world.def.thickness);
+  } else {
+    d.kn = f.number("kn");
+    d.ks = f.number("ks");
+  }
+  d.sigma_b = f.number("sigma_b", 0.0);
+  d.cohesion = f.number("c_b", 0.0);
+  d.phi_b_deg = f.number("phi_b_deg", 0.0);
+  d.bonded = f.boolean("bonded", true);
+  return d;
+}
+
 void add_contact(Scene& s, const json& j, std::size_t index) {
-  auto keys = kLinearKeys;
-  keys.insert({"i", "j", "model", "E_bar", "kratio_bar", "sigma_c", "c", "phi_deg", "lambda", "beta", "normal",
-               "sigma_b", "c_b", "phi_b_deg", "psi_deg", "bonded", "inherit"});
-  const Fields f(j, fmt::format("contacts[{}]", index), s.file, keys);
+  const auto where = fmt::format("contacts[{}]", index);
+  const std::string model = j.is_object() && j.contains("model") && j.at("model").is_string() ? j.at("model").get<std::string>() : "";
+  const auto known = model_keys().find(model);
+  if (known == model_keys().end())
+    Fields(j, where, s.file, {"i", "j", "model"}).fail("model", "must be \"linear\", \"parallel_bond\", \"smooth_joint\" or \"rough_joint\"");
+  auto keys = known->second;
+  keys.insert({"i", "j", "model"});
+  const Fields f(j, where, s.file, keys);
   const auto n = static_cast<double>(s.world.particles.size());
   auto particle = [&](const char* key) {
     const auto v = f.integer(key);
@@ -132,7 +182,6 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
     return static_cast<std::uint32_t>(v);
   };
   const auto i = particle("i"), jj = particle("j");
-  const auto model = f.text("model", "");
   if (model == "linear") {
     const auto lin = linear_def(f, false);
     f.within([&] { return add_contact<Linear>(s.world, i, jj, lin); });
@@ -148,35 +197,17 @@ void add_contact(Scene& s, const json& j, std::size_t index) {
     b.beta = f.number("beta", 1.0);
     f.within([&] { return add_contact<ParallelBond>(s.world, i, jj, {lin, b}); });
   } else if (model == "smooth_joint") {
-    JointDef d;
-    std::tie(d.nx, d.ny) = f.pair("normal");
-    d.lambda = f.number("lambda", 1.0);
-    if (f.has("inherit")) {
-      // Stiffness of the linear contact + parallel bond this joint replaces (Bahrani et al. 3.4).
-      if (f.has("kn") || f.has("ks")) f.fail("inherit", "give either kn and ks or inherit, not both");
-      const Fields h(j.at("inherit"), f.path("inherit"), s.file, {"factor", "E_c", "kratio", "E_bar", "kratio_bar"});
-      JointInheritance from;
-      from.factor = h.number("factor", 1.0), from.kratio = h.number("kratio", 1.0);
-      from.kratio_bar = h.number("kratio_bar", 1.0);
-      if (!(from.factor > 0) || !(from.kratio > 0) || !(from.kratio_bar > 0))
-        h.fail("", "factor, kratio and kratio_bar must be positive");
-      from.E_c = h.number("E_c"), from.E_bar = h.number("E_bar");
-      from.convention = s.world.def.stiffness_convention;
-      std::tie(d.kn, d.ks) = inherited_joint_stiffness(from, d.lambda, s.world.particles.radius[i],
-                                                       s.world.particles.radius[jj], s.world.def.thickness);
-    } else {
-      d.kn = f.number("kn");
-      d.ks = f.number("ks");
-    }
-    d.sigma_b = f.number("sigma_b", 0.0);
-    d.cohesion = f.number("c_b", 0.0);
-    d.phi_b_deg = f.number("phi_b_deg", 0.0);
+    auto d = joint_def(f, j, s, i, jj);
     d.psi_deg = f.number("psi_deg", 0.0);
     d.mu = f.optional_number("mu");
-    d.bonded = f.boolean("bonded", true);
     f.within([&] { return add_contact<SmoothJoint>(s.world, i, jj, d); });
   } else {
-    f.fail("model", "must be \"linear\", \"parallel_bond\" or \"smooth_joint\"");
+    RoughJointDef d{joint_def(f, j, s, i, jj), {}};
+    d.roughness.phi_r_deg = f.number("phi_r_deg");
+    d.roughness.i_deg = f.number("i_deg");
+    d.roughness.sigma_T = f.number("sigma_T", d.roughness.sigma_T);
+    d.roughness.u_c = f.number("u_c", 0.0);
+    f.within([&] { return add_contact<RoughJoint>(s.world, i, jj, d); });
   }
 }
 

@@ -483,6 +483,7 @@ std::uint64_t state_hash(const World& w) {
     integer(c.i[k]), integer(c.j[k]), integer(c.model[k]), integer(static_cast<std::uint64_t>(c.bond[k]));
     const auto s = c.state(k);
     real(c.Fn[k]), real(c.Fs[k]), real(s.bond_Fn), real(s.bond_Fs), real(s.bond_M), real(s.gap);
+    if (s.slip != 0) real(s.slip);  // only wearing joints have it: the hashes of the others stay as pinned
   }
   const auto& s = w.walls;
   for (std::size_t v = 0; v < s.size(); ++v) real(s.x0[v]), real(s.y0[v]), real(s.x1[v]), real(s.y1[v]), real(s.vx[v]), real(s.vy[v]);

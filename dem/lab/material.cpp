@@ -18,8 +18,10 @@ namespace {
 class Table {
 public:
   Table(const toml::table& root, const std::string& name, const std::string& file, std::set<std::string> keys)
+      : Table(root[name].as_table(), name, file, std::move(keys)) {}
+  // A table inside a table (name: its dotted path, for messages).
+  Table(const toml::table* t, const std::string& name, const std::string& file, std::set<std::string> keys)
       : file_(file), name_(name) {
-    const auto* t = root[name].as_table();
     if (!t) throw_input_error(file, 0, name, "missing table [{}]", name);
     t_ = t;
     for (const auto& [key, node] : *t)
@@ -60,6 +62,11 @@ public:
     }
     return out;
   }
+  const toml::table* subtable(const std::string& key) const {
+    const auto node = (*t_)[key];
+    if (node && !node.is_table()) fail(key, line(node), "must be a table, e.g. { i_deg = 40 }");
+    return node.as_table();
+  }
   [[noreturn]] void fail(const std::string& key, std::size_t line_no, const std::string& why) const {
     throw_input_error(file_, line_no, name_ + "." + key, why);
   }
@@ -76,7 +83,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
   const auto dot = assignment.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw_input_error("", 0, "--set", "expected TABLE.KEY=VALUE, got '{}'", assignment);
-  const auto table = assignment.substr(0, dot), key = assignment.substr(dot + 1, eq - dot - 1);
+  const auto table = assignment.substr(0, dot);
+  auto key = assignment.substr(dot + 1, eq - dot - 1);
   toml::table value;
   try {
     value = toml::parse("v = " + assignment.substr(eq + 1));
@@ -85,6 +93,14 @@ void apply_override(toml::table& root, const std::string& assignment) {
   }
   auto* t = root[table].as_table();
   if (!t) throw_input_error("", 0, "--set", "'{}': no table [{}] in the material", assignment, table);
+  // TABLE.SUB.KEY: into a table inside the table, made when absent (smooth_joint.roughness.i_deg=40).
+  for (auto sep = key.find('.'); sep != std::string::npos; sep = key.find('.')) {
+    const auto sub = key.substr(0, sep);
+    if (!(*t)[sub]) t->insert_or_assign(sub, toml::table{});
+    t = (*t)[sub].as_table();
+    if (!t) throw_input_error("", 0, "--set", "'{}': {} is not a table", assignment, sub);
+    key = key.substr(sep + 1);
+  }
   // Native values, so the new node has no source line (messages then name no line of the file).
   const auto* v = value.get("v");
   if (auto text = v->value_exact<std::string>()) t->insert_or_assign(key, *text);
@@ -92,7 +108,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
   else if (auto d = v->value_exact<double>()) t->insert_or_assign(key, *d);
   else if (auto b = v->value_exact<bool>()) t->insert_or_assign(key, *b);
   else if (const auto* a = v->as_array()) t->insert_or_assign(key, *a);
-  else throw_input_error("", 0, "--set", "'{}': expected a number, string, boolean or array", assignment);
+  else if (const auto* sub = v->as_table()) t->insert_or_assign(key, *sub);
+  else throw_input_error("", 0, "--set", "'{}': expected a number, string, boolean, array or table", assignment);
 }
 
 }  // namespace
@@ -138,7 +155,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   m.bond.beta = b.number("beta", 1.0);
 
   const Table j(root, "smooth_joint", label,
-                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear"});
+                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear", "roughness"});
   m.joint.stiffness_factor = j.positive("stiffness_factor");
   m.joint.sigma_b = j.number("sigma_b_Pa");
   m.joint.cohesion = j.number("c_b_Pa");
@@ -149,6 +166,22 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   const auto shear = j.text("bond_shear", "coulomb");
   if (shear != "coulomb" && shear != "constant") j.fail("bond_shear", 0, "must be \"coulomb\" or \"constant\"");
   m.joint.coulomb_bond = shear == "coulomb";
+  if (const auto* rough = j.subtable("roughness")) {  // rough grain boundaries (dem/engine/models/rough_joint.hpp)
+    const Table r(rough, "smooth_joint.roughness", label, {"phi_r_deg", "i_deg", "sigma_T_Pa", "u_c_m"});
+    RoughnessDef d;
+    d.phi_r_deg = r.number("phi_r_deg", m.joint.phi_b_deg);
+    d.i_deg = r.number("i_deg");
+    d.sigma_T = r.number("sigma_T_Pa", d.sigma_T);
+    d.u_c = r.number("u_c_m", 0.0);
+    if (m.joint.psi_deg != 0) j.fail("psi_deg", 0, "rough grain boundaries dilate by their i_deg; leave psi_deg out");
+    try {
+      validate(d);
+    } catch (const InputError& e) {
+      r.fail(e.field() == "sigma_T" ? "sigma_T_Pa" : e.field() == "u_c" ? "u_c_m" : e.field(), 0,
+             std::string(e.what()).substr(e.field().size() + 2));
+    }
+    m.joint.roughness = d;
+  }
 
   const Table g(root, "grains", label, {"diameters_m", "fractions", "split"});
   m.grain_diameters = g.numbers("diameters_m");

@@ -4,6 +4,7 @@
 // Read from TOML (data/dem/*.toml: Bahrani et al.'s Tables 1-2 as marble_intact.toml and
 // marble_granulated.toml), every key with its unit; unknown keys are errors.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct JointMaterial {
   double phi_b_deg = 0;         // bond friction angle, also the sliding friction tan(phi_b) [deg]
   double psi_deg = 0;           // dilation [deg]
   bool coulomb_bond = true;     // bonded shear strength C_b + sigma tan(phi_b); false: C_b alone (PFC 4 sj_sstrength)
+  // Rough boundaries (Patton with wear): once unbonded they slide at phi_r + i instead of phi_b
+  // (smooth_joint.roughness = { phi_r_deg (default phi_b_deg), i_deg, sigma_T_Pa, u_c_m }).
+  std::optional<RoughnessDef> roughness;
 };
 
 struct MaterialDef {

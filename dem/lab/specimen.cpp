@@ -74,7 +74,11 @@ World build_world(const Specimen& s, const MaterialDef& m) {
   LinearDef lin = m.contact;
   lin.incremental = true;  // bonded pairs: the linear force starts from zero with the bond (spec 1.1)
   for (const auto& b : s.bonds) {
-    if (b.boundary)
+    if (b.boundary && m.joint.roughness) {
+      auto joint = grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny);
+      joint.mu.reset();  // the roughness sets the sliding
+      add_contact<RoughJoint>(w, b.i, b.j, {joint, *m.joint.roughness});
+    } else if (b.boundary)
       add_contact<SmoothJoint>(w, b.i, b.j, grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny));
     else
       add_contact<ParallelBond>(w, b.i, b.j, {lin, m.bond});

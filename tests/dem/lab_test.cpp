@@ -191,4 +191,28 @@ height_m = 0.05
   CHECK(bad("smooth_joint.phi_b_deg=95").find("must lie in [0, 90)") != std::string::npos);
   CHECK(bad("grain.split=\"area\"").find("no table [grain]") != std::string::npos);
   CHECK(bad("phi_b_deg").find("expected TABLE.KEY=VALUE") != std::string::npos);
+
+  // Rough grain boundaries: a nested key switches them on; phi_r defaults to the joint's phi_b.
+  const auto rough = parse_material(good, "m.toml", {"smooth_joint.roughness.i_deg=40"});
+  REQUIRE(rough.joint.roughness);
+  CHECK(rough.joint.roughness->i_deg == 40.0);
+  CHECK(rough.joint.roughness->phi_r_deg == 35.0);
+  CHECK(std::isinf(rough.joint.roughness->sigma_T));
+  CHECK(bad("smooth_joint.roughness={i_deg=40, sigma_T_Pa=-1}") ==
+        "m.toml: smooth_joint.roughness.sigma_T_Pa: must be positive (or absent: never sheared through), got -1");
+  CHECK(bad("smooth_joint.roughness={i_deg=40, wear=1}") == "m.toml: smooth_joint.roughness.wear: unknown key");
+  CHECK(bad("smooth_joint.roughness={phi_r_deg=35}").find("smooth_joint.roughness.i_deg: missing") != std::string::npos);
+}
+
+TEST_CASE("materials: with roughness every grain boundary is a rough joint with the material's bond") {
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml",
+                               {"smooth_joint.phi_b_deg=35", "smooth_joint.roughness={i_deg=40, sigma_T_Pa=2e7}"});
+  const auto w = build_world(small_specimen(), m);
+  const auto& rough = w.contacts.of<RoughJoint>();
+  CHECK(w.contacts.of<SmoothJoint>().size() == 0);
+  REQUIRE(rough.size() == counts(small_specimen()).smooth_joints);
+  const auto& q = rough.props[rough.prop[0]];
+  CHECK(q.tan_phi_ri0 == doctest::Approx(std::tan(75 * M_PI / 180)));  // 35 + 40 deg, the paper's 75 deg at low stress
+  CHECK(q.sigma_T == 2e7);
+  CHECK(q.sigma_b == m.joint.sigma_b);
 }

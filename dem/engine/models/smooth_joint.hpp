@@ -41,21 +41,37 @@ struct JointUpdate {
   double plastic_slip = 0;  // [m] slip beyond the elastic limit this step
 };
 
+// What an unbonded joint can carry in shear at a normal force, and how it dilates while it slips.
+struct SlipLimit {
+  double Fs_max = 0;        // [N]
+  double tan_dilation = 0;  // [-] normal opening per unit plastic slip
+};
+
+// The smooth joint's slip law: Coulomb at mu Fn with a constant dilation angle psi.
+struct CoulombSlip {
+  double mu = 0, tan_psi = 0;
+  SlipLimit operator()(double Fn) const { return {mu * Fn, tan_psi}; }
+};
+
 namespace detail {
-// Coulomb cap with dilation: slip beyond mu Fn is plastic, and dilation raises Fn by
-// Kn tan(psi) per unit plastic slip (spec 3.6).
-inline JointUpdate joint_slip(const JointParams& p, JointUpdate u) {
-  const double limit = p.mu * u.state.Fn;
-  if (std::abs(u.state.Fs) > limit) {
-    u.plastic_slip = (std::abs(u.state.Fs) - limit) / p.Ks;
-    u.state.Fs = std::copysign(limit, u.state.Fs);
-    u.state.Fn += p.Kn * u.plastic_slip * p.tan_psi;
+// Slip beyond the law's limit is plastic, and dilation raises Fn by Kn tan(dilation) per unit
+// plastic slip (spec 3.6).
+template <typename SlipLaw>
+JointUpdate joint_slip(const JointParams& p, const SlipLaw& law, JointUpdate u) {
+  const auto limit = law(u.state.Fn);
+  if (std::abs(u.state.Fs) > limit.Fs_max) {
+    u.plastic_slip = (std::abs(u.state.Fs) - limit.Fs_max) / p.Ks;
+    u.state.Fs = std::copysign(limit.Fs_max, u.state.Fs);
+    u.state.Fn += p.Kn * u.plastic_slip * limit.tan_dilation;
   }
   return u;
 }
 }  // namespace detail
 
-inline JointUpdate smooth_joint(const JointParams& p, JointState s, const Increment& d) {
+// A joint of any slip law (the smooth joint's Coulomb law, a rough joint's Patton law): bonded,
+// elastic until it breaks; unbonded, no tension and slip at the law's limit.
+template <typename SlipLaw>
+JointUpdate joint_kernel(const JointParams& p, JointState s, const Increment& d, const SlipLaw& law) {
   JointUpdate u;
   if (s.bonded) {
     s.Fn += p.Kn * d.closing;
@@ -82,7 +98,7 @@ inline JointUpdate smooth_joint(const JointParams& p, JointState s, const Increm
       return u;
     }
     u.state = s;
-    return detail::joint_slip(p, u);
+    return detail::joint_slip(p, law, u);
   }
   // Unbonded: no tension; an open joint first has to close its gap.
   if (s.gap > 0) {
@@ -101,7 +117,11 @@ inline JointUpdate smooth_joint(const JointParams& p, JointState s, const Increm
   }
   s.Fs -= p.Ks * d.shear;
   u.state = s;
-  return detail::joint_slip(p, u);
+  return detail::joint_slip(p, law, u);
+}
+
+inline JointUpdate smooth_joint(const JointParams& p, JointState s, const Increment& d) {
+  return joint_kernel(p, s, d, CoulombSlip{p.mu, p.tan_psi});
 }
 
 // ---------------------------------------------------------------- definition
@@ -170,6 +190,17 @@ inline JointGeometry joint_geometry(const JointDef& d, const PairInfo& pair) {
   return g;
 }
 
+// The output slots of a joint-frame force (Fn along the joint normal (jx, jy)) on B, with its
+// moments about A's and B's centres.
+inline void joint_output(const ForcePass& f, std::uint32_t k, const PairMotion& m, double jx, double jy, double Fn, double Fs) {
+  const double fx = Fn * jx - Fs * jy, fy = Fn * jy + Fs * jx;
+  const double cross = m.nx * fy - m.ny * fx;  // n x F
+  f.c.out_fx[k] = fx;
+  f.c.out_fy[k] = fy;
+  f.c.out_mA[k] = -m.LA * cross;
+  f.c.out_mB[k] = -m.LB * cross;
+}
+
 // ---------------------------------------------------------------- model
 struct SmoothJoint {
   static constexpr const char* name = "smooth_joint";
@@ -220,17 +251,8 @@ struct SmoothJoint {
         c.out_break[k] = u.broke;
         t.break_Fn[r] = u.Fn_at_break, t.break_Fs[r] = u.Fs_at_break;
       }
-      output_joint(f, k, m, jx, jy, u.state.Fn, u.state.Fs);
+      joint_output(f, k, m, jx, jy, u.state.Fn, u.state.Fs);
     }
-  }
-  // A joint-frame force (Fn along the joint normal) on B, and its moments about A's and B's centres.
-  static void output_joint(ForcePass& f, std::uint32_t k, const PairMotion& m, double jx, double jy, double Fn, double Fs) {
-    const double fx = Fn * jx - Fs * jy, fy = Fn * jy + Fs * jx;
-    const double cross = m.nx * fy - m.ny * fx;  // n x F
-    f.c.out_fx[k] = fx;
-    f.c.out_fy[k] = fy;
-    f.c.out_mA[k] = -m.LA * cross;
-    f.c.out_mB[k] = -m.LB * cross;
   }
 
   static void add_stiffness(const Table& t, std::size_t r, BondState, double R2, double, StiffnessSum& s) {
