@@ -166,25 +166,14 @@ void run_fit(const FitOptions& o) {
       if (!o.m_i) throw_input_error("", 0, "--mi", "required with --mode rockmass");
       const auto gsi_def = checked({*o.sigma_ci_MPa, *o.m_i, 50, o.D, o.C_m, o.C_s});
       fit = fit_gsi(data.points, *o.sigma_ci_MPa, gsi_def, def, o.file);
-      auto derived = [&](auto member) {
-        return [=](std::span<const double> v) {
-          GsiDef d = gsi_def;
-          d.gsi = v[0];
-          return member(hoek_brown_from_gsi(*o.sigma_ci_MPa, d));
-        };
-      };
-      const auto f_mb = derived([](const HoekBrown& hb) { return hb.m_b; });
-      const auto f_s = derived([](const HoekBrown& hb) { return hb.s; });
-      const auto f_a = derived([](const HoekBrown& hb) { return hb.a; });
-      const double gsi = fit.value("gsi");
-      const std::vector<double> x{gsi};
-      out["gsi"] = value_err(gsi, fit.error("gsi"));
-      out["m_b"] = value_err(f_mb(x), fitting::propagated_std_err(fit, f_mb));
-      out["s"] = value_err(f_s(x), fitting::propagated_std_err(fit, f_s));
-      out["a"] = value_err(f_a(x), fitting::propagated_std_err(fit, f_a));
+      const auto e = gsi_envelope(fit, *o.sigma_ci_MPa, gsi_def);
+      out["gsi"] = value_err(e.gsi, e.gsi_std_err);
+      out["m_b"] = value_err(e.hb.m_b, e.m_b_std_err);
+      out["s"] = value_err(e.hb.s, e.s_std_err);
+      out["a"] = value_err(e.hb.a, e.a_std_err);
       out["held"] = "sigma_ci and m_i given; m_b, s, a follow GSI";
       text = fmt::format("  GSI          {:.6g} ± {:.3g}\n  m_b          {:.6g}\n  s            {:.6g}\n  a            {:.6g}\n",
-                         gsi, fit.error("gsi"), f_mb(x), f_s(x), f_a(x));
+                         e.gsi, e.gsi_std_err, e.hb.m_b, e.hb.s, e.hb.a);
     } else {
       require_range(o.a, 1e-6, 1, "--a");
       fit = fit_m_b_s(data.points, *o.sigma_ci_MPa, o.a, def, o.file);

@@ -44,42 +44,40 @@ void validate(const DegradationDef& def) {
   require_range(def.confined_ratio, 0, 10, "confined_ratio");
 }
 
-DegradationAnalysis analyze_degradation(const LabData& intact, const LabData& damaged, const DegradationDef& def) {
-  validate(def);
-  DegradationAnalysis out;
-  out.def = def;
-  out.intact_file = intact.file;
-  out.damaged_file = damaged.file;
-  out.intact_points = intact.points;
+namespace {
 
-  // 1. Intact envelope.
-  std::vector<TriaxialPoint> intact_fit_points;
+// 1. The intact envelope (tension rows set aside unless asked for).
+void fit_intact_envelope(const LabData& intact, const DegradationDef& def, DegradationAnalysis& out) {
+  std::vector<TriaxialPoint> fit_points;
   for (const auto& p : intact.points) {
     if (p.test == TestKind::tension && !def.intact_tension) {
       ++out.intact_tension_rows_set_aside;
       continue;
     }
-    intact_fit_points.push_back(p);
+    fit_points.push_back(p);
   }
-  out.intact_fit = fit_intact(intact_fit_points, def.fit, intact.file);
+  out.intact_fit = fit_intact(fit_points, def.fit, intact.file);
   need_converged(out, out.intact_fit, "the intact Hoek-Brown fit");
   out.intact = intact_from_fit(out.intact_fit);
-  const double sigma_ci = out.intact.sigma_ci_MPa, m_i = out.intact.m_b;
+}
 
-  // 2. Equivalent GSI from the unconfined ratio.
+// 2. The equivalent GSI from the unconfined ratio; false when it does not exist.
+bool back_analyse_gsi_eq(const LabData& damaged, const DegradationDef& def, DegradationAnalysis& out) {
+  const double sigma_ci = out.intact.sigma_ci_MPa, m_i = out.intact.m_b;
   const auto ucs = mean_ucs_MPa(damaged);
   if (!ucs) throw_input_error(damaged.file, 0, "test", "no ucs row: the equivalent GSI needs an unconfined strength");
   out.ucs_damaged_MPa = *ucs;
   out.ucs_ratio = *ucs / sigma_ci;
   out.gsi_eq = equivalent_gsi(sigma_ci, *ucs, gsi_def_of(def, m_i, 100));
-  if (!out.gsi_eq.converged) {
-    out.failures.push_back("equivalent GSI: " + out.gsi_eq.message);
-    return out;
-  }
+  if (!out.gsi_eq.converged) out.failures.push_back("equivalent GSI: " + out.gsi_eq.message);
+  return out.gsi_eq.converged;
+}
+
+// 3. Each damaged point read against the intact envelope and HB(GSI_eq); returns the confined ones.
+std::vector<TriaxialPoint> read_points(const LabData& damaged, const DegradationDef& def, DegradationAnalysis& out) {
+  const double sigma_ci = out.intact.sigma_ci_MPa, m_i = out.intact.m_b;
   const HoekBrown& eq = out.gsi_eq.hb;
   const double gsi_eq = out.gsi_eq.gsi;
-
-  // 3. Per point.
   const double threshold = def.confined_ratio * sigma_ci;
   const TriaxialPoint* previous = nullptr;
   std::vector<TriaxialPoint> confined_points;
@@ -111,31 +109,39 @@ DegradationAnalysis analyze_degradation(const LabData& intact, const LabData& da
     }
     out.points.push_back(std::move(r));
   }
+  return confined_points;
+}
 
-  // 4. Confined range.
+// 4. The confined range: mean ratio to intact, apparent GSI, apparent s, m_b and s.
+void fit_confined_range(const LabData& damaged, const std::vector<TriaxialPoint>& confined_points,
+                        const DegradationDef& def, DegradationAnalysis& out) {
+  const double sigma_ci = out.intact.sigma_ci_MPa, m_i = out.intact.m_b;
+  const HoekBrown& eq = out.gsi_eq.hb;
   auto& c = out.confined;
-  c.sigma3_threshold_MPa = threshold;
+  c.sigma3_threshold_MPa = def.confined_ratio * sigma_ci;
   c.n = confined_points.size();
   if (c.n < 2)
     throw_input_error(damaged.file, 0, "sigma3_MPa",
                       "the confined range (sigma3 > {:.3g} MPa = {} sigma_ci) holds {} point(s); at least 2 are needed",
-                      threshold, def.confined_ratio, c.n);
+                      c.sigma3_threshold_MPa, def.confined_ratio, c.n);
   for (const auto& r : out.points)
     if (r.confined) c.mean_ratio_to_intact += r.ratio_to_intact / static_cast<double>(c.n);
   const std::string range_label = damaged.file + " (confined range)";
   c.gsi_fit = fit_gsi(confined_points, sigma_ci, gsi_def_of(def, m_i, 100), def.fit, range_label);
   need_converged(out, c.gsi_fit, "the apparent-GSI fit over the confined range");
   c.s_apparent = s_from_gsi(c.gsi_fit.value("gsi"), C_s_of(gsi_def_of(def, m_i, 100)));
-  c.C_s_paper = required_C_s(gsi_eq, c.s_apparent);
+  c.C_s_paper = required_C_s(out.gsi_eq.gsi, c.s_apparent);
   c.s_fit = fit_s(confined_points, eq, def.fit, range_label);
   need_converged(out, c.s_fit, "the apparent-s fit over the confined range");
-  c.C_s_required = required_C_s(gsi_eq, c.s_fit.value("s"));
+  c.C_s_required = required_C_s(out.gsi_eq.gsi, c.s_fit.value("s"));
   if (c.n >= 3) {
     c.m_b_s_fit = fit_m_b_s(confined_points, sigma_ci, eq.a, def.fit, range_label);
     need_converged(out, c.m_b_s_fit, "the m_b, s fit over the confined range");
   }
+}
 
-  // 5. Patton / multi-branch Mohr-Coulomb on the compression rows.
+// 5. Patton (bilinear) and three-branch Mohr-Coulomb envelopes on the compression rows.
+void fit_branches(const LabData& damaged, const DegradationDef& def, DegradationAnalysis& out) {
   const auto compression = compression_points(damaged);
   auto& pr = out.patton;
   pr.fit = fit_piecewise_mohr_coulomb(compression, 2, def.fit, damaged.file);
@@ -153,6 +159,22 @@ DegradationAnalysis analyze_degradation(const LabData& intact, const LabData& da
     out.trilinear = fit_piecewise_mohr_coulomb(compression, 3, def.fit, damaged.file);
     need_converged(out, out.trilinear.fit, "the three-branch Mohr-Coulomb fit");
   }
+}
+
+}  // namespace
+
+DegradationAnalysis analyze_degradation(const LabData& intact, const LabData& damaged, const DegradationDef& def) {
+  validate(def);
+  DegradationAnalysis out;
+  out.def = def;
+  out.intact_file = intact.file;
+  out.damaged_file = damaged.file;
+  out.intact_points = intact.points;
+  fit_intact_envelope(intact, def, out);
+  if (!back_analyse_gsi_eq(damaged, def, out)) return out;
+  const auto confined_points = read_points(damaged, def, out);
+  fit_confined_range(damaged, confined_points, def, out);
+  fit_branches(damaged, def, out);
   return out;
 }
 

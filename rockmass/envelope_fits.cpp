@@ -124,6 +124,25 @@ FitResult fit_gsi(std::span<const TriaxialPoint> points, double sigma_ci_MPa, co
   return fitting::least_squares(problem, def);
 }
 
+GsiEnvelope gsi_envelope(const FitResult& fit, double sigma_ci_MPa, const GsiDef& gsi_def) {
+  auto derived = [&](auto member) {
+    return [=](std::span<const double> v) {
+      GsiDef d = gsi_def;
+      d.gsi = v[0];
+      return member(hoek_brown_from_gsi(sigma_ci_MPa, d));
+    };
+  };
+  GsiEnvelope e;
+  e.gsi = fit.value("gsi"), e.gsi_std_err = fit.error("gsi");
+  GsiDef d = gsi_def;
+  d.gsi = e.gsi;
+  e.hb = hoek_brown_from_gsi(sigma_ci_MPa, d);
+  e.m_b_std_err = fitting::propagated_std_err(fit, derived([](const HoekBrown& hb) { return hb.m_b; }));
+  e.s_std_err = fitting::propagated_std_err(fit, derived([](const HoekBrown& hb) { return hb.s; }));
+  e.a_std_err = fitting::propagated_std_err(fit, derived([](const HoekBrown& hb) { return hb.a; }));
+  return e;
+}
+
 FitResult fit_m_b_s(std::span<const TriaxialPoint> points, double sigma_ci_MPa, double a, const FitDef& def,
                     std::string_view source) {
   require_points(points, 2, source, "the m_b, s fit");

@@ -26,6 +26,15 @@ HoekBrown intact_from_fit(const FitResult& fit);
 FitResult fit_gsi(std::span<const TriaxialPoint> points, double sigma_ci_MPa, const GsiDef& gsi_def,
                   const FitDef& def = {}, std::string_view source = "");
 
+// The Hoek-Brown constants a GSI fit implies (m_b, s, a follow GSI), each with the standard error
+// propagated from GSI's (fitting::propagated_std_err).
+struct GsiEnvelope {
+  double gsi = 0, gsi_std_err = 0;
+  HoekBrown hb;
+  double m_b_std_err = 0, s_std_err = 0, a_std_err = 0;
+};
+GsiEnvelope gsi_envelope(const FitResult& fit, double sigma_ci_MPa, const GsiDef& gsi_def);
+
 // Rock mass with m_b and s free (sigma_ci and a given): "m_b", "s".
 FitResult fit_m_b_s(std::span<const TriaxialPoint> points, double sigma_ci_MPa, double a, const FitDef& def = {},
                     std::string_view source = "");

@@ -6,7 +6,6 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include "common/error.hpp"
 #include "dem/lab/servo.hpp"
@@ -60,99 +59,120 @@ double mid_width(const World& w, double y_mid, double half_band) {
 
 }  // namespace
 
-LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
-                       const std::atomic<bool>* stop) {
-  if (def.threads > 0) omp_set_num_threads(def.threads);
+// ---------------------------------------------------------------- stages
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The rig of a test: the boundaries the set-up stage made and the reference geometry.
+struct Rig {
+  Box box;                           // the specimen at the start [m]
+  double W0 = 0, H0 = 0, t = 1;      // [m]
+  double band = 0, y_mid = 0;        // middle third, where the lateral gauge reads [m]
+  std::uint32_t bottom = 0, top = 0; // platens (UCS, biaxial)
+  std::vector<std::uint32_t> grip_low, grip_high;  // tension
+  std::vector<ServoWall> lateral;    // biaxial
+  double platen_gap(const World& w) const { return w.walls.y0[top] - w.walls.y0[bottom]; }
+  double lateral_gap(const World& w) const { return w.walls.x0[lateral[0].wall] - w.walls.x0[lateral[1].wall]; }
+};
+
+// Progress and interruption, shared by the stages.
+struct Monitor {
+  const std::function<void(const LabProgress&)>& progress;
+  const std::atomic<bool>* stop;
+  double every_seconds;
+  Clock::time_point start = Clock::now(), last = start;
+  bool stopped() const { return stop && stop->load(); }
+  bool due() {
+    if (!progress || Clock::now() - last <= std::chrono::duration<double>(every_seconds)) return false;
+    last = Clock::now();
+    return true;
+  }
+  double seconds() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+};
+
+void validate(const LabDef& def) {
   require_positive(def.platen_velocity, "platen_velocity");
   require_range(def.strain_limit, 1e-6, 0.5, "strain_limit");
   if (def.test == LabTest::biaxial) require_positive(def.sigma3, "sigma3_MPa");
-  const double stop_fraction =
-      def.stop_fraction.value_or(def.test == LabTest::tension ? 0.5 : def.test == LabTest::ucs ? 0.8 : 0.9);
-  require_range(stop_fraction, 0, 1, "stop_fraction");
+  if (def.stop_fraction) require_range(*def.stop_fraction, 0, 1, "stop_fraction");
+  if (def.record_every < 1) throw_input_error("", 0, "record_every", "must be at least 1, got {}", def.record_every);
+  if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
+}
 
-  LabResult r;
-  r.def = def;
+// Stage 1: platens or grips, lateral servo walls, real inertia and the automatic timestep.
+Rig set_up_boundaries(World& w, const LabDef& def) {
+  Rig g;
   w.def.damping = def.damping;
   w.def.density_scaling = false;
   w.def.dt.reset();
-  const Box b0 = extent(w);
-  const double W0 = b0.x1 - b0.x0, H0 = b0.y1 - b0.y0, t = w.def.thickness;
-  const double kw = linear_kn_wall(w.def.new_contacts.E_c > 0 ? w.def.new_contacts.E_c : 1e10, t);
-  const double band = H0 / 6, y_mid = 0.5 * (b0.y0 + b0.y1);
-
-  // Boundary conditions.
-  std::uint32_t bottom = 0, top = 0;
-  std::vector<std::uint32_t> grip_low, grip_high;
-  std::vector<ServoWall> lateral;
+  g.box = extent(w);
+  const Box& b0 = g.box;
+  g.W0 = b0.x1 - b0.x0, g.H0 = b0.y1 - b0.y0, g.t = w.def.thickness;
+  const double kw = linear_kn_wall(w.def.new_contacts.E_c > 0 ? w.def.new_contacts.E_c : def.wall_E_fallback, g.t);
+  g.band = g.H0 / 6, g.y_mid = 0.5 * (b0.y0 + b0.y1);
   if (def.test == LabTest::tension) {
-    const double g = def.grip_fraction * H0;
+    const double grip = def.grip_fraction * g.H0;
     for (std::uint32_t q = 0; q < w.particles.size(); ++q) {
-      if (w.particles.y[q] < b0.y0 + g) grip_low.push_back(q), prescribe_velocity(w, q, 0, 0);
-      else if (w.particles.y[q] > b0.y1 - g) grip_high.push_back(q), prescribe_velocity(w, q, 0, 0);
+      if (w.particles.y[q] < b0.y0 + grip) g.grip_low.push_back(q), prescribe_velocity(w, q, 0, 0);
+      else if (w.particles.y[q] > b0.y1 - grip) g.grip_high.push_back(q), prescribe_velocity(w, q, 0, 0);
     }
   } else {
-    const double m = W0;  // platens overhang the specimen
-    bottom = add_wall(w, b0.x0 - m, b0.y0, b0.x1 + m, b0.y0, 0, 0, kw, 0, 0);
-    top = add_wall(w, b0.x1 + m, b0.y1, b0.x0 - m, b0.y1, 0, 0, kw, 0, 0);
+    const double m = def.platen_overhang * g.W0;
+    g.bottom = add_wall(w, b0.x0 - m, b0.y0, b0.x1 + m, b0.y0, 0, 0, kw, 0, 0);
+    g.top = add_wall(w, b0.x1 + m, b0.y1, b0.x0 - m, b0.y1, 0, 0, kw, 0, 0);
   }
   if (def.test == LabTest::biaxial) {
-    const double m = 0.5 * H0;  // lateral walls cover the specimen as it shortens and bulges
+    const double m = def.lateral_overhang * g.H0;  // cover the specimen as it shortens and bulges
     const auto right = add_wall(w, b0.x1, b0.y0 - m, b0.x1, b0.y1 + m, 0, 0, kw, 0, 0);
     const auto left = add_wall(w, b0.x0, b0.y1 + m, b0.x0, b0.y0 - m, 0, 0, kw, 0, 0);
-    lateral = {{right, -1, 0, def.sigma3, H0, def.servo_alpha}, {left, 1, 0, def.sigma3, H0, def.servo_alpha}};
+    g.lateral = {{right, -1, 0, def.sigma3, g.H0, def.servo_alpha}, {left, 1, 0, def.sigma3, g.H0, def.servo_alpha}};
   }
   prepare(w);
+  for (auto& s : g.lateral) {
+    s.max_step = def.lateral_speed_factor * def.platen_velocity * w.dt;  // bulging post-peak outruns the platens
+    s.beta = def.servo_beta;
+  }
+  return g;
+}
+
+// Stage 2 (biaxial): all four walls servo-controlled until the specimen holds sigma3.
+void isotropic_stage(World& w, const Rig& g, const LabDef& def, Monitor& mon, LabResult& r) {
   const double dt = w.dt;
-  for (auto& s : lateral) {
-    s.max_step = 20 * def.platen_velocity * dt;  // bulging post-peak outruns the platens
-    s.beta = 0.01;
-  }
-
-  auto platen_gap = [&] { return w.walls.y0[top] - w.walls.y0[bottom]; };
-  auto lateral_gap = [&] { return w.walls.x0[lateral[0].wall] - w.walls.x0[lateral[1].wall]; };
-  auto update_lengths = [&] {
-    for (auto& s : lateral) s.length = platen_gap();
-  };
-
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  auto last = start;
+  std::vector<ServoWall> all = g.lateral;
+  all.push_back({g.bottom, 0, 1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
+  all.push_back({g.top, 0, -1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
   const std::int64_t step0 = w.step;
-  std::size_t events0 = w.events.size();
-
-  // Biaxial, stage 1: the four walls bring the specimen to sigma3.
-  if (def.test == LabTest::biaxial) {
-    std::vector<ServoWall> all = lateral;
-    all.push_back({bottom, 0, 1, def.sigma3, W0, def.servo_alpha, 5 * def.platen_velocity * dt});
-    all.push_back({top, 0, -1, def.sigma3, W0, def.servo_alpha, 5 * def.platen_velocity * dt});
-    int within = 0;
-    for (int k = 0; k < 400000 && within < 500; ++k) {
-      for (auto& s : all) s.length = (s.wall == bottom || s.wall == top) ? lateral_gap() : platen_gap();
-      apply_servo(w, all);
-      step(w);
-      within = servo_error(w, all) < 0.01 ? within + 1 : 0;
-      if (stop && stop->load()) {
-        r.interrupted = true;
-        break;
-      }
-      if (progress && clock::now() - last > std::chrono::seconds(2)) {
-        last = clock::now();
-        progress({w.step - step0, 0, 0, 0, std::chrono::duration<double>(last - start).count(), 0, "isotropic"});
-      }
+  int within = 0;
+  for (std::int64_t k = 0; k < def.isotropic_max_steps && within < def.isotropic_settle_steps; ++k) {
+    for (auto& s : all) s.length = (s.wall == g.bottom || s.wall == g.top) ? g.lateral_gap(w) : g.platen_gap(w);
+    apply_servo(w, all);
+    step(w);
+    within = servo_error(w, all) < def.isotropic_tolerance ? within + 1 : 0;
+    if (mon.stopped()) {
+      r.interrupted = true;
+      break;
     }
-    if (within < 500 && !r.interrupted)
-      throw SimulationError(w.step, "the confining servo did not settle at sigma3 within 400000 steps");
-    set_wall_velocity(w, bottom, 0, 0);
-    set_wall_velocity(w, top, 0, 0);
-    events0 = w.events.size();
+    if (mon.due()) mon.progress({w.step - step0, 0, 0, 0, mon.seconds(), 0, "isotropic"});
   }
+  if (within < def.isotropic_settle_steps && !r.interrupted)
+    throw SimulationError(w.step, fmt::format("the confining servo did not settle at sigma3 within {} steps",
+                                              def.isotropic_max_steps));
+  set_wall_velocity(w, g.bottom, 0, 0);
+  set_wall_velocity(w, g.top, 0, 0);
+}
 
-  // Loading.
+// Stage 3: platens (or grips) at the platen velocity after a ramp, lateral servo, a record every
+// record_every steps, until the post-peak stop, the strain limit or an interruption.
+void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t events0, LabResult& r) {
+  const double stop_fraction =
+      def.stop_fraction.value_or(def.test == LabTest::tension ? 0.5 : def.test == LabTest::ucs ? 0.8 : 0.9);
   const std::int64_t load0 = w.step;
   const double t_load0 = w.time;
-  const double H_ref = def.test == LabTest::tension ? H0 : platen_gap();
-  const double W_ref = def.test == LabTest::biaxial ? lateral_gap() : mid_width(w, y_mid, band);
-  const double L_grip = H0 * (1 - 2 * def.grip_fraction);
+  const double H_ref = def.test == LabTest::tension ? g.H0 : g.platen_gap(w);
+  const double W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
+  const double L_grip = g.H0 * (1 - 2 * def.grip_fraction);
   double pulled = 0;  // grip separation added [m]
   double peak = 0, sigma3_sum = 0;
   std::size_t sigma3_n = 0;
@@ -165,17 +185,19 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
     double width;
     if (def.test == LabTest::tension) {
       double f_high = 0, f_low = 0;
-      for (auto q : grip_high) f_high += w.particles.fy[q];
-      for (auto q : grip_low) f_low += w.particles.fy[q];
-      rec.axial_stress = 0.5 * (f_high - f_low) / (W0 * t);  // grips pulled apart: negative (tension)
+      for (auto q : g.grip_high) f_high += w.particles.fy[q];
+      for (auto q : g.grip_low) f_low += w.particles.fy[q];
+      rec.axial_stress = 0.5 * (f_high - f_low) / (g.W0 * g.t);  // grips pulled apart: negative (tension)
       rec.axial_strain = -pulled / L_grip;
-      width = mid_width(w, y_mid, band);
+      width = mid_width(w, g.y_mid, g.band);
     } else {
-      width = def.test == LabTest::biaxial ? lateral_gap() : mid_width(w, y_mid, band);
-      rec.axial_stress = 0.5 * (w.walls.fy[top] - w.walls.fy[bottom]) / ((def.test == LabTest::biaxial ? width : W0) * t);
-      rec.axial_strain = (H_ref - platen_gap()) / H_ref;
+      width = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
+      rec.axial_stress =
+          0.5 * (w.walls.fy[g.top] - w.walls.fy[g.bottom]) / ((def.test == LabTest::biaxial ? width : g.W0) * g.t);
+      rec.axial_strain = (H_ref - g.platen_gap(w)) / H_ref;
       if (def.test == LabTest::biaxial)
-        rec.lateral_stress = 0.5 * (wall_normal_force(w, lateral[0]) + wall_normal_force(w, lateral[1])) / (platen_gap() * t);
+        rec.lateral_stress =
+            0.5 * (wall_normal_force(w, g.lateral[0]) + wall_normal_force(w, g.lateral[1])) / (g.platen_gap(w) * g.t);
     }
     rec.lateral_strain = -(width - W_ref) / W_ref;
     rec.volumetric_strain = rec.axial_strain + rec.lateral_strain;
@@ -186,18 +208,18 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
   r.records.push_back(record());
   while (true) {
     const auto k = w.step - load0;
-    const double v = def.platen_velocity * std::min(1.0, static_cast<double>(k + 1) / std::max(1, def.ramp_steps));
+    const double v = def.platen_velocity * std::min(1.0, static_cast<double>(k + 1) / def.ramp_steps);
     if (def.test == LabTest::tension) {
-      for (auto q : grip_high) prescribe_velocity(w, q, 0, v);
-      for (auto q : grip_low) prescribe_velocity(w, q, 0, -v);
+      for (auto q : g.grip_high) prescribe_velocity(w, q, 0, v);
+      for (auto q : g.grip_low) prescribe_velocity(w, q, 0, -v);
       pulled += 2 * v * w.dt;
     } else {
-      set_wall_velocity(w, bottom, 0, v);
-      set_wall_velocity(w, top, 0, -v);
+      set_wall_velocity(w, g.bottom, 0, v);
+      set_wall_velocity(w, g.top, 0, -v);
     }
-    if (!lateral.empty()) {
-      update_lengths();
-      apply_servo(w, lateral);
+    if (!g.lateral.empty()) {
+      for (auto& s : g.lateral) s.length = g.platen_gap(w);
+      apply_servo(w, g.lateral);
     }
     step(w);
     if ((k + 1) % def.record_every != 0) continue;
@@ -214,15 +236,14 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
       r.peak_strain = rec.axial_strain;
       r.cracks_at_peak = rec.cracks;
       past_peak = false;
-    } else if (peak > 0 && strength < 0.98 * peak) {
+    } else if (peak > 0 && strength < def.post_peak_drop * peak) {
       past_peak = true;
     }
-    if (progress && clock::now() - last > std::chrono::seconds(2)) {
-      last = clock::now();
-      const double secs = std::chrono::duration<double>(last - start).count();
+    if (mon.due()) {
+      const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);
-      progress({rec.step, rec.axial_strain, rec.axial_stress, peak, secs,
-                rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
+      mon.progress({rec.step, rec.axial_strain, rec.axial_stress, peak, secs,
+                    rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
     }
     if (past_peak && strength < stop_fraction * peak) {
       r.stop_reason = fmt::format("post-peak: strength fell below {} of the peak", stop_fraction);
@@ -232,25 +253,29 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
       r.stop_reason = "strain limit";
       break;
     }
-    if (stop && stop->load()) {
+    if (mon.stopped()) {
       r.interrupted = true;
       r.stop_reason = "interrupted";
       break;
     }
   }
-
-  r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(events0), w.events.end());
-  for (auto& e : r.events) e.step -= load0;
-  r.cracks = classify(r.events);
   r.peak_stress = peak;
   if (sigma3_n) r.sigma3_mean = sigma3_sum / static_cast<double>(sigma3_n);
-  // Secant modulus and Poisson's ratio at half the peak, on the way up (spec 5.5).
+  r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(events0), w.events.end());
+  for (auto& e : r.events) e.step -= load0;
+}
+
+// Stage 4: secant E and nu at half the peak on the way up (spec 5.5), crack initiation.
+void post_process(const LabDef& def, LabResult& r) {
+  r.cracks = classify(r.events);
+  const double peak = r.peak_stress;
+  auto strength_of = [&](const LabRecord& x) {
+    return def.test == LabTest::tension ? -x.axial_stress
+                                        : x.axial_stress - (def.test == LabTest::biaxial ? x.lateral_stress : 0);
+  };
   for (std::size_t k = 1; k < r.records.size(); ++k) {
     const auto& a = r.records[k - 1];
     const auto& c = r.records[k];
-    auto strength_of = [&](const LabRecord& x) {
-      return def.test == LabTest::tension ? -x.axial_stress : x.axial_stress - (def.test == LabTest::biaxial ? x.lateral_stress : 0);
-    };
     const double sa = strength_of(a), sc = strength_of(c), half = 0.5 * peak;
     if (sa < half && sc >= half) {
       const double f = (half - sa) / (sc - sa);
@@ -261,15 +286,31 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
       break;
     }
   }
-  const std::size_t threshold = std::max<std::size_t>(1, r.cracks_at_peak.total() / 100);
+  const auto threshold = std::max<std::size_t>(
+      1, static_cast<std::size_t>(static_cast<double>(r.cracks_at_peak.total()) * def.crack_initiation_share));
   for (const auto& rec : r.records)
     if (rec.cracks.total() >= threshold) {
       r.crack_initiation_stress = std::abs(rec.axial_stress);
       break;
     }
+}
+
+}  // namespace
+
+LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
+                       const std::atomic<bool>* stop) {
+  validate(def);
+  LabResult r;
+  r.def = def;
+  Monitor mon{progress, stop, def.progress_seconds};
+  const std::int64_t step0 = w.step;
+  auto rig = set_up_boundaries(w, def);
+  if (def.test == LabTest::biaxial) isotropic_stage(w, rig, def, mon, r);
+  if (!r.interrupted) load_to_stop(w, rig, def, mon, w.events.size(), r);
+  post_process(def, r);
   r.steps = w.step - step0;
   r.dt = w.dt;
-  r.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  r.wall_seconds = mon.seconds();
   return r;
 }
 

@@ -3,7 +3,7 @@
 // (UCS) and biaxial ("triaxial" in 2D) compression with servo-controlled lateral walls.
 // Real density, automatic timestep, local damping; platens (or grips) move at a constant speed
 // after a short ramp; the test stops past the peak at a fraction of it (tension 0.5, UCS 0.8,
-// biaxial 0.9, as Bahrani et al.'s Figure 11) or at a strain limit.
+// biaxial 0.9, as Bahrani et al.'s Figure 11) or at a strain limit. LabDef holds every setting.
 //
 // Sign convention: stresses and strains compression positive; axial is y. Biaxial strains and
 // the deviator count from the end of the isotropic stage. A tension test reports its tensile
@@ -24,18 +24,36 @@ namespace gbmlab::dem {
 enum class LabTest { tension, ucs, biaxial };
 const char* lab_test_name(LabTest t);
 
+// A virtual test and its settings. Every number the test uses is here, with its unit; the
+// defaults are the ones the shipped results were made with.
 struct LabDef {
   LabTest test = LabTest::ucs;
   double sigma3 = 0;                  // biaxial confinement [Pa]
+  // loading
   double platen_velocity = 0.025;     // each platen or grip [m/s]; halving it changes the marble UCS by < 1 %
   int ramp_steps = 2000;              // steps to reach the platen velocity
-  std::optional<double> stop_fraction;  // post-peak stop at this fraction of the peak [-]
   double strain_limit = 0.02;         // |axial strain| at which the test ends regardless [-]
+  // stop rule: past the peak (a record below post_peak_drop x peak), stop below stop_fraction x peak
+  std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
+  double post_peak_drop = 0.98;       // [-]
   int record_every = 200;             // steps between records
+  // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]
-  double servo_alpha = 0.8;           // [-] PFC's default
-  double damping = 0.7;               // [-]
-  int threads = 0;                    // 0: OpenMP default
+  double platen_overhang = 1.0;       // platens reach this x the width beyond each side [-]
+  double lateral_overhang = 0.5;      // lateral walls reach this x the height beyond the platens [-]
+  double wall_E_fallback = 1e10;      // wall modulus when the material gives no E_c [Pa]
+  // servo (biaxial)
+  double servo_alpha = 0.8;           // relaxation factor [-], PFC's default
+  double servo_beta = 0.01;           // integral gain per step [-]
+  double lateral_speed_factor = 20;   // lateral walls move at most this x the platen velocity [-]: bulging post-peak outruns the platens
+  double isotropic_speed_factor = 5;  // platens in the isotropic stage, likewise [-]
+  double isotropic_tolerance = 0.01;  // the isotropic stage ends when every wall is within this of sigma3 [-]
+  int isotropic_settle_steps = 500;   // ... for this many steps in a row
+  std::int64_t isotropic_max_steps = 400000;  // or fails
+  // readings
+  double crack_initiation_share = 0.01;  // crack initiation: cracks first reach this share of those at the peak [-]
+  double damping = 0.7;               // local damping [-]
+  double progress_seconds = 2;        // between progress reports [s]
 };
 
 // Crack counts by location (inter-grain: smooth joint; intra-grain: parallel bond) and mode.
@@ -79,7 +97,10 @@ struct LabResult {
   std::string stop_reason;
 };
 
-// Runs the test on w (particles and contacts of a specimen; walls are added here).
+// Runs the test on w (particles and contacts of a specimen; walls are added here), in four stages:
+// set up the boundaries, bring a biaxial specimen to sigma3, load to the stop rule, read E, nu
+// and crack initiation. Threads are the caller's (OpenMP's current setting); nothing process-wide
+// is changed here.
 LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress = {},
                        const std::atomic<bool>* stop = nullptr);
 

@@ -110,9 +110,12 @@ TEST_CASE("lab: a small UCS test is deterministic for a seed and breaks mostly g
   CHECK(a.peak_stress == b.peak_stress);
   CHECK(a.events.size() == b.events.size());
   CHECK(a.peak_stress != c.peak_stress);
-  CHECK(a.peak_stress > 20e6);
-  CHECK(a.peak_stress < 200e6);
-  CHECK(a.E > 20e9);
+  // The golden values of this test (tests/dem/golden_test.cpp pins them bit for bit): a refactor
+  // that moves them by more than 1e-9 changed the physics.
+  CHECK(a.peak_stress == doctest::Approx(128.19928171320553e6).epsilon(1e-9));
+  CHECK(a.E == doctest::Approx(60.032019674e9).epsilon(1e-9));
+  CHECK(c.peak_stress > 0.5 * a.peak_stress);  // another specimen, the same material
+  CHECK(c.peak_stress < 2 * a.peak_stress);
   CHECK(a.cracks.inter_tensile > a.cracks.intra_tensile);
   CHECK(a.stop_reason.find("post-peak") == 0);
 }

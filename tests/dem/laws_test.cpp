@@ -95,17 +95,18 @@ TEST_CASE("smooth joint: bonded strength in tension and shear") {
   const double A = 2e-4, tan_phi_b = std::tan(35 * M_PI / 180);
   const JointParams p{1e10, 4e9, A, 5e6, 50e6, tan_phi_b, tan_phi_b, 0};
   JointState s{};
-  for (int k = 0; k < 100000; ++k) {
-    const auto u = smooth_joint(p, s, {-1e-9, 0, 0});
-    if (u.broke != BreakMode::none) {
-      CHECK(u.broke == BreakMode::tension);
-      CHECK(-u.Fn_at_break == doctest::Approx(5e6 * A).epsilon(1e-3));
-      CHECK_FALSE(u.state.bonded);
-      CHECK(u.state.gap == doctest::Approx(-u.Fn_at_break / p.Kn));
-      break;
-    }
-    s = u.state;
+  JointUpdate u;
+  int steps = 0;
+  for (; steps < 100000 && u.broke == BreakMode::none; ++steps) {
+    u = smooth_joint(p, s, {-1e-9, 0, 0});
+    if (u.broke == BreakMode::none) s = u.state;
   }
+  // sigma_b A = 5 MPa x 2e-4 m^2 = 1 kN, reached after 1 kN / (Kn 1 nm) = 100 increments.
+  REQUIRE(u.broke == BreakMode::tension);
+  CHECK(steps == 100);
+  CHECK(-u.Fn_at_break == doctest::Approx(1e3).epsilon(1e-9));
+  CHECK_FALSE(u.state.bonded);
+  CHECK(u.state.gap == doctest::Approx(1e-7));  // left open by its elastic stretch, 1 kN / Kn
   s = smooth_joint(p, {}, {2e-6, 0, 0}).state;  // compressed: sigma = Kn 2e-6 / A
   const double sigma = s.Fn / A;
   for (int k = 0; k < 1000000; ++k) {
