@@ -1,4 +1,4 @@
-add_executable(gbmlab main.cpp hb_commands.cpp rockmass_commands.cpp dem_commands.cpp dem_lab_commands.cpp dem_compare_commands.cpp diagnose_commands.cpp)
+add_executable(gbmlab main.cpp options.cpp hb_commands.cpp rockmass_commands.cpp dem_commands.cpp dem_lab_commands.cpp dem_compare_commands.cpp diagnose_commands.cpp)
 target_link_libraries(gbmlab PRIVATE gbmlab::reports gbmlab::dem_lab CLI11::CLI11 gbmlab::warnings)
 # `gbmlab report` runs on the shipped lab data without arguments.
 target_compile_definitions(gbmlab PRIVATE GBMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,13 +1,14 @@
 // gbmlab dem scene
 #include <atomic>
-#include <csignal>
 #include <memory>
 #include <optional>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <omp.h>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
 #include "common/error.hpp"
 #include "dem/engine/scene.hpp"
 #include "dem/engine/step.hpp"
@@ -15,27 +16,20 @@
 namespace gbmlab::app {
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_interrupt(int) { g_stop.store(true); }
-
 struct SceneOptions {
   std::string scene, out;
   std::optional<int> threads;
-  bool force = false;
+  bool force = false, as_json = false;
 };
 
 void run_scene_command(const SceneOptions& o) {
-  if (o.threads) {
-    if (*o.threads < 1) throw_input_error("", 0, "--threads", "must be at least 1, got {}", *o.threads);
-    omp_set_num_threads(*o.threads);
-  }
+  apply_threads(o.threads);
   auto scene = dem::load_scene(o.scene);
   const auto& w = scene.world;
   fmt::print(stderr, "gbmlab dem: {} particles, {} contacts, {} walls; dt = {:.4g} s ({} critical {:.4g} s); {} steps, {} threads\n",
              w.particles.size(), w.contacts.size(), w.walls.size(), w.dt, w.def.dt ? "given," : "auto,", w.dt_critical,
              scene.steps, omp_get_max_threads());
-  g_stop = false;
-  auto previous = std::signal(SIGINT, on_interrupt);
+  InterruptScope interrupt;
   dem::SceneResult result;
   try {
     result = dem::run_scene(scene, o.out, o.force, [](const dem::SceneProgress& p) {
@@ -43,19 +37,30 @@ void run_scene_command(const SceneOptions& o) {
       fmt::print(stderr, "gbmlab dem: step {}/{} ({:.1f} %), t = {:.4g} s, kinetic {:.3g} J, {:.0f} s left\n", p.step,
                  p.steps, 100.0 * static_cast<double>(p.step) / static_cast<double>(std::max<std::int64_t>(p.steps, 1)),
                  p.time, p.kinetic, eta);
-    }, &g_stop);
+    }, interrupt.flag());
   } catch (const dem::SimulationError& e) {
-    std::signal(SIGINT, previous);
     throw NumericalFailure(fmt::format("{}: {} (history.csv and events.csv in {} hold what was computed)", o.scene,
                                        e.what(), o.out));
   }
-  std::signal(SIGINT, previous);
   const double rate = result.wall_seconds > 0
                           ? static_cast<double>(w.particles.size()) * static_cast<double>(result.steps_done) / result.wall_seconds
                           : 0;
   fmt::print(stderr, "gbmlab dem: {} {} steps in {:.2f} s ({:.3g} particle-steps/s), {} breaks; outputs in {}/\n",
              result.interrupted ? "interrupted after" : "ran", result.steps_done, result.wall_seconds, rate,
              w.events.size(), o.out);
+  if (o.as_json)
+    print(nlohmann::json{{"scene", o.scene},
+                         {"out", o.out},
+                         {"particles", w.particles.size()},
+                         {"contacts", w.contacts.size()},
+                         {"walls", w.walls.size()},
+                         {"dt_s", w.dt},
+                         {"steps", result.steps_done},
+                         {"breaks", w.events.size()},
+                         {"wall_time_s", result.wall_seconds},
+                         {"particle_steps_per_s", rate},
+                         {"interrupted", result.interrupted}}
+              .dump(2));
   if (result.interrupted) throw Interrupted("interrupted; the outputs hold the state at the interruption");
 }
 
@@ -66,10 +71,11 @@ void add_dem_commands(CLI::App& app) {
   dem->require_subcommand(1);
   auto opts = std::make_shared<SceneOptions>();
   auto* s = dem->add_subcommand("scene", "Run an explicit JSON scene (schema: dem/README.md)");
-  s->add_option("SCENE.json", opts->scene, "the scene")->required();
+  s->add_option("SCENE.json", opts->scene, "the scene")->required()->check(CLI::ExistingFile);
   s->add_option("--out", opts->out, "output folder: particles.csv, contacts.csv, events.csv, history.csv")->required();
-  s->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  add_threads_option(s, opts->threads);
   s->add_flag("--force", opts->force, "overwrite existing outputs");
+  s->add_flag("--json", opts->as_json, "print the run's summary as JSON");
   s->footer("Example: gbmlab dem scene dem/examples/two_disk_bond.json --out /tmp/bond --threads 2");
   s->callback([opts] { run_scene_command(*opts); });
   add_dem_lab_commands(*dem);

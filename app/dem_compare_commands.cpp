@@ -25,7 +25,7 @@ struct CompareOptions {
   std::string intact_lab = GBMLAB_DATA_DIR "/lab/wombeyan_intact.csv";
   std::string granulated_lab = GBMLAB_DATA_DIR "/lab/wombeyan_granulated.csv";
   double intact_aim = 0.2, granulated_aim = 0.3;
-  bool force = false, no_plot = false;
+  bool force = false, no_plot = false, as_json = false;
 };
 
 double field(const nlohmann::json& j, const fs::path& file, const char* name) {
@@ -101,7 +101,7 @@ void run_compare(const CompareOptions& o) {
   for (const auto& [name, src] : pictures) out.add(name, read_file(src));
   out.commit();
   if (with_plot) reports::render_dem_comparison_plot(out);
-  print(reports::table3_markdown(rows));
+  print(o.as_json ? reports::table3_json(rows).dump(2) : reports::table3_markdown(rows));
   fmt::print(stderr, "gbmlab dem: comparison written to {}/\n", o.out);
 }
 
@@ -123,6 +123,7 @@ void add_dem_compare_command(CLI::App& dem) {
   c->add_option("--out", o->out, "output folder")->required();
   c->add_flag("--force", o->force, "overwrite existing outputs");
   c->add_flag("--no-plot", o->no_plot, "no gnuplot picture");
+  c->add_flag("--json", o->as_json, "print Table 3 as JSON (default: Markdown)");
   c->footer("Example: gbmlab dem compare --intact runs/intact --granulated runs/granulated --out reports/dem_marble");
   c->callback([o] { run_compare(*o); });
 }

@@ -1,7 +1,6 @@
 // gbmlab dem specimen | dem test | dem suite
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <omp.h>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/output_files.hpp"
@@ -20,6 +20,7 @@
 #include "dem/engine/step.hpp"
 #include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"
+#include "reports/json.hpp"
 
 namespace gbmlab::app {
 namespace {
@@ -27,15 +28,12 @@ namespace {
 namespace fs = std::filesystem;
 using namespace gbmlab::dem;
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_lab_interrupt(int) { g_stop.store(true); }
-
 struct SpecimenOptions {
   std::string material, size_mm, specimen_dir, out;
   std::vector<std::string> set;  // material overrides TABLE.KEY=VALUE
   std::uint64_t seed = 1;
   std::optional<int> threads;
-  bool force = false, no_plot = false;
+  bool force = false, no_plot = false, as_json = false;
 };
 
 std::pair<double, double> parse_size(const std::string& text, const MaterialDef& m) {
@@ -46,12 +44,6 @@ std::pair<double, double> parse_size(const std::string& text, const MaterialDef&
   if (!w || !h || !(*w > 0) || !(*h > 0))
     throw_input_error("", 0, "--size-mm", "expected WIDTHxHEIGHT in mm, e.g. 20x50; got '{}'", text);
   return {*w * 1e-3, *h * 1e-3};
-}
-
-void set_threads(const std::optional<int>& threads) {
-  if (!threads) return;
-  if (*threads < 1) throw_input_error("", 0, "--threads", "must be at least 1, got {}", *threads);
-  omp_set_num_threads(*threads);
 }
 
 void say(const std::string& s) { fmt::print(stderr, "gbmlab dem: {}\n", s); }
@@ -78,7 +70,7 @@ void add_specimen_files(OutputSet& out, const Specimen& s, const MaterialDef& m,
 }
 
 void run_specimen(const SpecimenOptions& o) {
-  set_threads(o.threads);
+  apply_threads(o.threads);
   const auto m = load_material(o.material, o.set);
   const bool with_plot = !o.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
@@ -90,7 +82,14 @@ void run_specimen(const SpecimenOptions& o) {
   add_specimen_files(out, s, m, with_plot);
   out.commit();
   if (with_plot) reports::run_gnuplot(out.dir(), "specimen.gp", {"specimen.png"});
-  print(specimen_summary(s).dump(2));
+  const auto summary = specimen_summary(s);
+  print(o.as_json ? summary.dump(2)
+                  : fmt::format("specimen {:g} x {:g} mm, seed {}: {} particles in {} grains, {} parallel bonds, {} smooth "
+                                "joints, coordination {:.3g}, porosity {:.3g}, {} floaters",
+                                s.def.width * 1e3, s.def.height * 1e3, s.def.seed, summary["particles"].get<std::size_t>(),
+                                summary["grains"].get<std::size_t>(), summary["parallel_bonds"].get<std::size_t>(),
+                                summary["smooth_joints"].get<std::size_t>(), summary["coordination"].get<double>(),
+                                s.porosity, s.floaters));
   say(fmt::format("specimen written to {}/", o.out));
 }
 
@@ -110,7 +109,7 @@ LabDef lab_def(const TestOptions& o) {
   if (d.test == LabTest::biaxial) require_positive(o.sigma3_MPa, "--sigma3-MPa");
   else if (o.sigma3_MPa != 0) throw_input_error("", 0, "--sigma3-MPa", "only a biaxial test takes a confinement");
   d.sigma3 = from_MPa(o.sigma3_MPa);
-  require_positive(o.platen_velocity, "--platen-velocity");
+  require_positive(o.platen_velocity, "--platen-velocity-m-s");
   d.platen_velocity = o.platen_velocity;
   d.strain_limit = o.strain_limit;
   d.stop_fraction = o.stop_fraction;
@@ -129,8 +128,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
                        bool with_plot) {
   auto w = build_world(s, m);
   const auto c = counts(s);
-  g_stop = false;
-  auto previous = std::signal(SIGINT, on_lab_interrupt);
+  InterruptScope interrupt;
   LabResult r;
   try {
     r = run_lab_test(
@@ -140,12 +138,10 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
                           p.stage, p.step, p.axial_strain, to_MPa(p.axial_stress), to_MPa(p.peak_stress), p.wall_seconds,
                           p.eta_seconds));
         },
-        &g_stop);
+        interrupt.flag());
   } catch (const SimulationError& e) {
-    std::signal(SIGINT, previous);
     throw NumericalFailure(fmt::format("{} test: {}", lab_test_name(def.test), e.what()));
   }
-  std::signal(SIGINT, previous);
   const auto summary = lab_summary(r, c, m.file);
   OutputSet out(dir, force);
   out.add("stress_strain.csv", stress_strain_csv(r));
@@ -163,8 +159,24 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
   return summary;
 }
 
+// A test's summary for a reader: what was run and what it measured.
+std::string test_text(const nlohmann::json& j) {
+  const std::string test = j.at("test");
+  const auto& cracks = j.at("cracks");
+  return fmt::format("{} test{}: peak {:.4g} MPa ({}) at axial strain {:.4g}; E {:.4g} GPa, nu {:.3g}; crack "
+                     "initiation {:.4g} MPa; {} cracks ({} inter-grain tensile, {} inter-grain shear, {} intra-grain "
+                     "tensile, {} intra-grain shear); {} steps, {:.1f} s; stop: {}",
+                     test, test == "biaxial" ? fmt::format(" at sigma3 = {:g} MPa", j.at("sigma3_MPa").get<double>()) : "",
+                     j.at("peak_strength_MPa").get<double>(), j.at("peak_meaning").get<std::string>(),
+                     j.at("peak_axial_strain").get<double>(), j.at("E_GPa").get<double>(), j.at("nu").get<double>(),
+                     j.at("crack_initiation_MPa").get<double>(), cracks.at("total").get<std::size_t>(),
+                     cracks.at("inter_tensile").get<std::size_t>(), cracks.at("inter_shear").get<std::size_t>(),
+                     cracks.at("intra_tensile").get<std::size_t>(), cracks.at("intra_shear").get<std::size_t>(),
+                     j.at("steps").get<std::int64_t>(), j.at("wall_time_s").get<double>(), j.at("stop_reason").get<std::string>());
+}
+
 void run_test(const TestOptions& o) {
-  set_threads(o.specimen.threads);
+  apply_threads(o.specimen.threads);
   const auto m = load_material(o.specimen.material, o.specimen.set);
   const auto def = lab_def(o);
   const bool with_plot = !o.specimen.no_plot;
@@ -174,7 +186,7 @@ void run_test(const TestOptions& o) {
   pre.check_writable();
   const auto s = specimen_for(o.specimen, m);
   const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot);
-  print(summary.dump(2));
+  print(o.specimen.as_json ? summary.dump(2) : test_text(summary));
   say(fmt::format("test written to {}/", o.specimen.out));
 }
 
@@ -187,7 +199,7 @@ struct SuiteOptions {
 };
 
 void run_suite(const SuiteOptions& o) {
-  set_threads(o.specimen.threads);
+  apply_threads(o.specimen.threads);
   const auto m = load_material(o.specimen.material, o.specimen.set);
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
   for (double s3 : o.sigma3_MPa)
@@ -264,20 +276,34 @@ void run_suite(const SuiteOptions& o) {
   }
   table.add("triaxial.csv", csv);
   table.commit();
-  print(csv);
+  if (o.specimen.as_json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& [key, values] : results) {
+      std::vector<double> strength;
+      for (const auto& v : values) strength.push_back(v.first);
+      const auto st = reports::seed_stats(strength);
+      rows.push_back({{"test", key.test}, {"sigma3_MPa", key.test == "tension" ? st.mean : key.sigma3},
+                      {"sigma1_MPa", key.test == "tension" ? 0.0 : st.mean}, {"sigma1_sd_MPa", reports::number_or_null(st.n > 1 ? st.sd : fitting::kNaN)},
+                      {"n_seeds", st.n}});
+    }
+    print(nlohmann::json{{"triaxial_csv", (root / "triaxial.csv").string()}, {"material", m.file}, {"rows", rows}}.dump(2));
+  } else {
+    print(csv);
+  }
   say(fmt::format("suite written to {}/triaxial.csv", root.string()));
 }
 
 void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required) {
-  c->add_option("--material", o.material, "material TOML (data/dem/marble_intact.toml, ...)")->required();
+  c->add_option("--material", o.material, "material TOML (data/dem/marble_intact.toml, ...)")->required()->check(CLI::ExistingFile);
   c->add_option("--set", o.set, "override a material key, TABLE.KEY=VALUE in TOML (repeatable), e.g. --set 'grains.split=\"area\"'");
   c->add_option("--size-mm", o.size_mm, "specimen WIDTHxHEIGHT in mm (default: the material's, 20x50)");
   c->add_option("--seed", o.seed, "genesis seed")->capture_default_str();
-  c->add_option("--threads", o.threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  add_threads_option(c, o.threads);
   auto* out = c->add_option("--out", o.out, "output folder");
   if (with_out_required) out->required();
   c->add_flag("--force", o.force, "overwrite existing outputs");
   c->add_flag("--no-plot", o.no_plot, "no gnuplot pictures");
+  c->add_flag("--json", o.as_json, "print the result as JSON");
 }
 
 }  // namespace
@@ -292,10 +318,10 @@ void add_dem_lab_commands(CLI::App& dem) {
   auto to = std::make_shared<TestOptions>();
   auto* t = dem.add_subcommand("test", "Run a virtual tension, UCS or biaxial test");
   add_specimen_options(t, to->specimen, true);
-  t->add_option("--test", to->test, "tension | ucs | biaxial")->capture_default_str();
+  t->add_option("--test", to->test, "tension | ucs | biaxial")->check(CLI::IsMember({"tension", "ucs", "biaxial"}))->capture_default_str();
   t->add_option("--sigma3-MPa", to->sigma3_MPa, "confinement of a biaxial test [MPa]");
   t->add_option("--specimen", to->specimen.specimen_dir, "a folder written by 'dem specimen' (default: make one)");
-  t->add_option("--platen-velocity", to->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
+  add_renamed_option(t, "--platen-velocity-m-s", "--platen-velocity", to->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
   t->add_option("--strain-limit", to->strain_limit, "end the test at this axial strain")->capture_default_str();
   t->add_option("--stop-fraction", to->stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
   t->footer("Example: gbmlab dem test --material data/dem/marble_intact.toml --test biaxial --sigma3-MPa 10 "
@@ -308,7 +334,7 @@ void add_dem_lab_commands(CLI::App& dem) {
   u->add_option("--sigma3-MPa", su->sigma3_MPa, "confinements; 0 is a UCS test")->delimiter(',')->capture_default_str();
   u->add_flag("--tension", su->tension, "add a direct tension test");
   u->add_option("--seeds", su->seeds, "specimens (seeds 1..N)")->capture_default_str();
-  u->add_option("--platen-velocity", su->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
+  add_renamed_option(u, "--platen-velocity-m-s", "--platen-velocity", su->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
   u->footer("Finished tests are kept: rerunning an interrupted suite continues where it stopped.\n"
             "Example: gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,5,10 --tension "
             "--size-mm 10x25 --out /tmp/suite && gbmlab hb fit /tmp/suite/triaxial.csv");

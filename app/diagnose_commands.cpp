@@ -1,4 +1,5 @@
 // gbmlab diagnose | diagnose-trials
+#include <map>
 #include <memory>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "common/output_files.hpp"
 #include "reports/diagnose_report.hpp"
 #include "reports/gnuplot.hpp"
+#include "reports/json.hpp"
 #include "rockmass/hidden_effects.hpp"
 
 namespace gbmlab::app {
@@ -25,12 +27,9 @@ fitting::DiagnoseDef diagnose_def(double alpha, const std::vector<std::string>& 
   return {.alpha = alpha, .candidates = effects};
 }
 
-void check_model(const std::string& model) {
-  if (model != "hb-gsi") throw_input_error("", 0, "--model", "unknown model '{}' (available: hb-gsi)", model);
-}
+const std::vector<std::string> kModels{"hb-gsi"};
 
 void run_diagnose(const DiagnoseOptions& o) {
-  check_model(o.model);
   const auto def = diagnose_def(o.alpha, o.effects);
   require_range(o.confined_ratio, 0, 10, "--confined-ratio");
   const bool write = !o.out.empty(), with_plot = write && !o.no_plot;
@@ -58,11 +57,10 @@ struct TrialsOptions {
   std::string model = "hb-gsi", out;
   unsigned seeds = 10;
   double alpha = 0.05;
-  bool force = false;
+  bool force = false, as_json = false;
 };
 
 void run_trials(const TrialsOptions& o) {
-  check_model(o.model);
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
   OutputSet out(o.out.empty() ? "." : o.out, o.force);
   if (!o.out.empty()) {
@@ -76,13 +74,18 @@ void run_trials(const TrialsOptions& o) {
       "a value the workflow is not told (or none), 6-12 confinement levels, lab-size noise (3 % of sigma1, 10 % of "
       "sigma_t). Rows: the hidden effect; columns: the first effect the workflow named.\n\n{}",
       o.seeds, o.alpha, rockmass::confusion_markdown(s));
-  print(md);
-  if (o.out.empty()) return;
   std::string csv = "truth,seed,named,named_right,recovered,value,estimate,std_err\n";
+  nlohmann::json trials = nlohmann::json::array();
   std::map<std::string, unsigned> seed_of;
-  for (const auto& t : s.outcomes)
+  for (const auto& t : s.outcomes) {
     csv += fmt::format("{},{},{},{},{},{},{},{}\n", t.truth, ++seed_of[t.truth], t.named, t.named_right ? 1 : 0,
                        t.recovered ? 1 : 0, t.value, t.estimate, t.std_err);
+    trials.push_back({{"truth", t.truth}, {"seed", seed_of[t.truth]}, {"named", t.named}, {"named_right", t.named_right},
+                      {"recovered", t.recovered}, {"value", reports::number_or_null(t.value)},
+                      {"estimate", reports::number_or_null(t.estimate)}, {"std_err", reports::number_or_null(t.std_err)}});
+  }
+  print(o.as_json ? nlohmann::json{{"model", o.model}, {"seeds", o.seeds}, {"alpha", o.alpha}, {"trials", trials}}.dump(2) : md);
+  if (o.out.empty()) return;
   out.add("confusion.md", md);
   out.add("trials.csv", csv);
   out.commit();
@@ -93,9 +96,9 @@ void run_trials(const TrialsOptions& o) {
 void add_diagnose_commands(CLI::App& app) {
   auto o = std::make_shared<DiagnoseOptions>();
   auto* d = app.add_subcommand("diagnose", "Find where a model misses the data, name the missing effect, show the gap shrink");
-  d->add_option("--model", o->model, "the model to diagnose")->capture_default_str();
-  d->add_option("--intact", o->intact, "intact-rock lab CSV (sets sigma_ci, m_i)")->required();
-  d->add_option("--measured", o->measured, "measured rock-mass (damaged) lab CSV")->required();
+  d->add_option("--model", o->model, "the model to diagnose")->check(CLI::IsMember(kModels))->capture_default_str();
+  d->add_option("--intact", o->intact, "intact-rock lab CSV (sets sigma_ci, m_i)")->required()->check(CLI::ExistingFile);
+  d->add_option("--measured", o->measured, "measured rock-mass (damaged) lab CSV")->required()->check(CLI::ExistingFile);
   d->add_option("--effects", o->effects, "candidate effects to try (default: all the model offers)")->delimiter(',');
   d->add_option("--alpha", o->alpha, "family-wise false-alarm rate for accepting an effect")->capture_default_str();
   d->add_option("--confined-ratio", o->confined_ratio, "confined range: sigma3 > ratio * sigma_ci")->capture_default_str();
@@ -111,11 +114,12 @@ void add_diagnose_commands(CLI::App& app) {
 
   auto t = std::make_shared<TrialsOptions>();
   auto* tr = app.add_subcommand("diagnose-trials", "Hidden-effect trials of the diagnosis: the confusion matrix");
-  tr->add_option("--model", t->model, "the model")->capture_default_str();
+  tr->add_option("--model", t->model, "the model")->check(CLI::IsMember(kModels))->capture_default_str();
   tr->add_option("--seeds", t->seeds, "trials per hidden effect")->capture_default_str();
   tr->add_option("--alpha", t->alpha, "as for diagnose")->capture_default_str();
   tr->add_option("--out", t->out, "write confusion.md and trials.csv into this folder");
   tr->add_flag("--force", t->force, "overwrite");
+  tr->add_flag("--json", t->as_json, "print every trial as JSON (default: the confusion matrix in Markdown)");
   tr->footer("Example: gbmlab diagnose-trials --seeds 20 --out reports/diagnose");
   tr->callback([t] { run_trials(*t); });
 }

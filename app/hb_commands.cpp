@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
+#include "common/assert.hpp"
 #include "common/error.hpp"
 #include "reports/json.hpp"
 #include "rockmass/back_analysis.hpp"
@@ -20,30 +22,6 @@ namespace {
 using nlohmann::json;
 using reports::number_or_null;
 using namespace gbmlab::rockmass;
-
-struct GsiOptions {
-  double sigma_ci_MPa = 0, m_i = 0, gsi = 0, D = 0;
-  std::optional<double> C_m, C_s;
-};
-
-void add_gsi_options(CLI::App* cmd, GsiOptions& o, bool with_gsi) {
-  cmd->add_option("--sigma-ci", o.sigma_ci_MPa, "intact UCS sigma_ci [MPa]")->required();
-  cmd->add_option("--mi", o.m_i, "intact Hoek-Brown constant m_i [-]")->required();
-  if (with_gsi) cmd->add_option("--gsi", o.gsi, "Geological Strength Index [0-100]")->required();
-  cmd->add_option("--D", o.D, "disturbance factor [0-1] (default 0)");
-  cmd->add_option("--Cm", o.C_m, "degradation constant C_m (default 28 - 14 D)");
-  cmd->add_option("--Cs", o.C_s, "degradation constant C_s (default 9 - 3 D)");
-}
-
-GsiDef checked(const GsiOptions& o) {
-  require_positive(o.sigma_ci_MPa, "--sigma-ci");
-  require_positive(o.m_i, "--mi");
-  require_range(o.gsi, 0, 100, "--gsi");
-  require_range(o.D, 0, 1, "--D");
-  if (o.C_m) require_positive(*o.C_m, "--Cm");
-  if (o.C_s) require_positive(*o.C_s, "--Cs");
-  return {o.gsi, o.m_i, o.D, o.C_m, o.C_s};
-}
 
 json value_err(double value, double err) { return {{"value", number_or_null(value)}, {"std_err", number_or_null(err)}}; }
 
@@ -115,21 +93,17 @@ void run_params(const ParamsOptions& o) {
 
 // ---------------------------------------------------------------- hb fit
 struct FitOptions {
-  std::string file, mode = "intact", loss = "squared", tension = "include";
+  std::string file, mode = "intact", tension = "include";
+  LossOptions loss;
   std::optional<double> sigma_ci_MPa, m_i;
-  double D = 0, a = 0.5, loss_scale = 1.0;
+  double D = 0, a = 0.5;
   std::optional<double> C_m, C_s;
   bool as_json = false;
 };
 
 void run_fit(const FitOptions& o) {
-  const auto loss = fitting::parse_loss(o.loss);
-  if (!loss) throw_input_error("", 0, "--loss", "unknown loss '{}' (squared, huber or cauchy)", o.loss);
-  require_positive(o.loss_scale, "--loss-scale");
-  const FitDef def{.loss = *loss, .loss_scale = o.loss_scale};
+  const FitDef def = fit_def(o.loss);
   auto data = read_lab_csv(o.file);
-  if (o.tension != "include" && o.tension != "exclude")
-    throw_input_error("", 0, "--tension", "'{}' is neither include nor exclude", o.tension);
   std::vector<TriaxialPoint> tension_rows;
   if (o.tension == "exclude")
     std::erase_if(data.points, [&](const TriaxialPoint& p) {
@@ -138,7 +112,7 @@ void run_fit(const FitOptions& o) {
       return true;
     });
 
-  json out{{"file", o.file}, {"mode", o.mode}, {"objective", "least squares on sigma1"}, {"loss", o.loss}};
+  json out{{"file", o.file}, {"mode", o.mode}, {"objective", "least squares on sigma1"}, {"loss", o.loss.loss}};
   FitResult fit;
   std::string text;
   if (o.mode == "intact") {
@@ -160,8 +134,8 @@ void run_fit(const FitOptions& o) {
     }
     out["tension_rows"] = {{"fitted", o.tension == "include"}, {"checks", checks}};
   } else if (o.mode == "rockmass" || o.mode == "mb-s") {
-    if (!o.sigma_ci_MPa) throw_input_error("", 0, "--sigma-ci", "required with --mode {}", o.mode);
-    require_positive(*o.sigma_ci_MPa, "--sigma-ci");
+    if (!o.sigma_ci_MPa) throw_input_error("", 0, "--sigma-ci-MPa", "required with --mode {}", o.mode);
+    require_positive(*o.sigma_ci_MPa, "--sigma-ci-MPa");
     if (o.mode == "rockmass") {
       if (!o.m_i) throw_input_error("", 0, "--mi", "required with --mode rockmass");
       const auto gsi_def = checked({*o.sigma_ci_MPa, *o.m_i, 50, o.D, o.C_m, o.C_s});
@@ -185,7 +159,7 @@ void run_fit(const FitOptions& o) {
                          fit.value("m_b"), fit.error("m_b"), fit.value("s"), fit.error("s"), o.a);
     }
   } else {
-    throw_input_error("", 0, "--mode", "unknown mode '{}' (intact, rockmass or mb-s)", o.mode);
+    GBMLAB_ASSERT(false, "--mode is checked by the parser");
   }
   out["n"] = fit.n;
   out["rms_MPa"] = number_or_null(fit.rms);
@@ -198,7 +172,7 @@ void run_fit(const FitOptions& o) {
   } else {
     print(fmt::format("Hoek-Brown fit ({}) to {}: n = {}, least squares on sigma1, loss {}\n{}"
                       "  rms          {:.4g} MPa\n  r2           {:.6g}\n  converged    {}{}",
-                      o.mode, o.file, fit.n, o.loss, text, fit.rms, fit.r2, fit.converged ? "yes" : "no",
+                      o.mode, o.file, fit.n, o.loss.loss, text, fit.rms, fit.r2, fit.converged ? "yes" : "no",
                       data.true_triaxial_excluded
                           ? fmt::format("\n  ({} true-triaxial rows with sigma2 != sigma3 were set aside)",
                                         data.true_triaxial_excluded)
@@ -246,7 +220,7 @@ void add_hb_commands(CLI::App& app) {
 
   auto params = std::make_shared<ParamsOptions>();
   auto* p = hb->add_subcommand("params", "Rock-mass parameters from sigma_ci, m_i, GSI and D");
-  add_gsi_options(p, params->gsi, true);
+  require_options(p, add_gsi_options(p, params->gsi, true));
   p->add_option("--ei-GPa", params->E_i_GPa, "intact modulus E_i [GPa]: E_rm by the generalized relation");
   auto* s3 = p->add_option("--sigma3-max-MPa", params->sigma3_max_MPa,
                            "upper sigma3 of the equivalent Mohr-Coulomb fit [MPa] (default sigma_ci/4)");
@@ -257,18 +231,20 @@ void add_hb_commands(CLI::App& app) {
   p->add_option("--unit-weight-MN-m3", params->unit_weight_MN_m3, "rock-mass unit weight for those relations [MN/m^3]")
       ->capture_default_str();
   p->add_flag("--json", params->as_json, "print JSON");
-  p->footer("Example: gbmlab hb params --sigma-ci 74 --mi 6.6 --gsi 75 --json");
+  p->footer("Example: gbmlab hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 75 --json");
   p->callback([params] { run_params(*params); });
 
   auto fit = std::make_shared<FitOptions>();
   auto* f = hb->add_subcommand("fit", "Fit a Hoek-Brown envelope to peak-strength data (least squares on sigma1)");
   f->add_option("DATA.csv", fit->file, "lab CSV with sigma3_MPa, sigma1_MPa (tension rows: sigma3 = -sigma_t, sigma1 = 0)")
-      ->required();
+      ->required()
+      ->check(CLI::ExistingFile);
   f->add_option("--mode", fit->mode,
                 "intact: sigma_ci, m_i free (s = 1, a = 0.5); rockmass: GSI free, sigma_ci and m_i given; "
                 "mb-s: m_b and s free, sigma_ci and a given")
+      ->check(CLI::IsMember({"intact", "rockmass", "mb-s"}))
       ->capture_default_str();
-  f->add_option("--sigma-ci", fit->sigma_ci_MPa, "intact UCS sigma_ci [MPa] (rockmass, mb-s)");
+  add_renamed_option(f, "--sigma-ci-MPa", "--sigma-ci", fit->sigma_ci_MPa, "intact UCS sigma_ci [MPa] (rockmass, mb-s)");
   f->add_option("--mi", fit->m_i, "intact m_i (rockmass)");
   f->add_option("--D", fit->D, "disturbance factor (rockmass)");
   f->add_option("--Cm", fit->C_m, "C_m (rockmass; default 28 - 14 D)");
@@ -276,9 +252,9 @@ void add_hb_commands(CLI::App& app) {
   f->add_option("--a", fit->a, "exponent a (mb-s)")->capture_default_str();
   f->add_option("--tension", fit->tension,
                 "include | exclude tension rows (sigma3 = -sigma_t, sigma1 = 0) from the fit")
+      ->check(CLI::IsMember({"include", "exclude"}))
       ->capture_default_str();
-  f->add_option("--loss", fit->loss, "squared | huber | cauchy (robust losses down-weight outliers)")->capture_default_str();
-  f->add_option("--loss-scale", fit->loss_scale, "residual [MPa] where a robust loss starts to bend")->capture_default_str();
+  add_loss_options(f, fit->loss, "for the fit");
   f->add_flag("--json", fit->as_json, "print JSON");
   f->footer("The objective is least squares on sigma1 at the measured sigma3.\n"
             "Example: gbmlab hb fit data/lab/zigong_sandstone.csv --loss huber --json");
@@ -288,10 +264,10 @@ void add_hb_commands(CLI::App& app) {
   gsi->require_subcommand(1);
   auto back = std::make_shared<BackOptions>();
   auto* b = gsi->add_subcommand("back", "Equivalent GSI whose rock-mass UCS sigma_ci s^a matches a measured UCS");
-  add_gsi_options(b, back->gsi, false);
+  require_options(b, add_gsi_options(b, back->gsi, false));
   b->add_option("--ucs-MPa", back->ucs_MPa, "measured rock-mass (damaged) UCS [MPa]")->required();
   b->add_flag("--json", back->as_json, "print JSON");
-  b->footer("Example: gbmlab gsi back --sigma-ci 74 --mi 6.6 --ucs-MPa 18.5 --json");
+  b->footer("Example: gbmlab gsi back --sigma-ci-MPa 74 --mi 6.6 --ucs-MPa 18.5 --json");
   b->callback([back] { run_back(*back); });
 }
 

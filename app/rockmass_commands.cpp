@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
 #include "common/error.hpp"
 #include "common/output_files.hpp"
 #include "reports/degradation_report.hpp"
@@ -17,8 +18,9 @@ namespace {
 using namespace gbmlab::rockmass;
 
 struct AnalyzeOptions {
-  std::string intact, damaged, out, loss = "squared";
-  double D = 0, confined_ratio = 0.08, loss_scale = 1.0;
+  std::string intact, measured, out;
+  LossOptions loss;
+  double D = 0, confined_ratio = 0.08;
   std::optional<double> C_m, C_s;
   bool as_json = false, force = false, no_plot = false, intact_tension = false;
 };
@@ -28,8 +30,7 @@ void add_analysis_options(CLI::App* cmd, AnalyzeOptions& o) {
   cmd->add_option("--Cm", o.C_m, "C_m of the GSI envelopes (default 28 - 14 D)");
   cmd->add_option("--Cs", o.C_s, "C_s of the GSI envelopes (default 9 - 3 D)");
   cmd->add_option("--confined-ratio", o.confined_ratio, "confined range: sigma3 > ratio * sigma_ci")->capture_default_str();
-  cmd->add_option("--loss", o.loss, "squared | huber | cauchy, for every fit")->capture_default_str();
-  cmd->add_option("--loss-scale", o.loss_scale, "residual [MPa] where a robust loss starts to bend")->capture_default_str();
+  add_loss_options(cmd, o.loss, "for every fit");
   cmd->add_flag("--intact-tension", o.intact_tension,
                 "include tension rows in the intact fit (off: with a = 0.5 they pull sigma_ci, m_i off the triaxial data)");
   cmd->add_flag("--force", o.force, "overwrite existing report files");
@@ -37,11 +38,8 @@ void add_analysis_options(CLI::App* cmd, AnalyzeOptions& o) {
 }
 
 void run_analysis(const AnalyzeOptions& o, bool write_report) {
-  const auto loss = fitting::parse_loss(o.loss);
-  if (!loss) throw_input_error("", 0, "--loss", "unknown loss '{}' (squared, huber or cauchy)", o.loss);
-  require_positive(o.loss_scale, "--loss-scale");
   DegradationDef def{.D = o.D, .C_m = o.C_m, .C_s = o.C_s, .confined_ratio = o.confined_ratio,
-                     .intact_tension = o.intact_tension, .fit = {.loss = *loss, .loss_scale = o.loss_scale}};
+                     .intact_tension = o.intact_tension, .fit = fit_def(o.loss)};
   const bool with_plot = write_report && !o.no_plot;
   // Everything that can refuse is checked before anything is computed or written.
   OutputSet out(o.out, o.force);
@@ -52,7 +50,7 @@ void run_analysis(const AnalyzeOptions& o, bool write_report) {
     out.check_writable();
   }
   const auto intact = read_lab_csv(o.intact);
-  const auto damaged = read_lab_csv(o.damaged);
+  const auto damaged = read_lab_csv(o.measured);
   const auto analysis = analyze_degradation(intact, damaged, def);
   if (!analysis.usable())
     throw NumericalFailure(fmt::format("the analysis is not usable, nothing was written: {}",
@@ -77,13 +75,15 @@ void add_rockmass_commands(CLI::App& app) {
   auto analyze = std::make_shared<AnalyzeOptions>();
   auto* a = rm->add_subcommand(
       "analyze", "Section-4 analysis: intact fit, equivalent GSI, per-point s_a / apparent GSI / C_s, Patton fit");
-  a->add_option("--intact", analyze->intact, "intact-rock lab CSV")->required();
-  a->add_option("--damaged", analyze->damaged, "damaged (jointed-analogue) lab CSV")->required();
+  require_options(a, {a->add_option("--intact", analyze->intact, "intact-rock lab CSV")->check(CLI::ExistingFile),
+                      add_renamed_option(a, "--measured", "--damaged", analyze->measured,
+                                         "measured rock-mass (damaged, jointed-analogue) lab CSV")
+                          ->check(CLI::ExistingFile)});
   a->add_option("--out", analyze->out, "write the Figure-12 report (tables, JSON, plot) into this folder");
-  a->add_flag("--json", analyze->as_json, "print the full analysis as JSON");
+  a->add_flag("--json", analyze->as_json, "print the full analysis as JSON (default: the Markdown summary)");
   add_analysis_options(a, *analyze);
   a->footer("Example: gbmlab rockmass analyze --intact data/lab/wombeyan_intact.csv "
-            "--damaged data/lab/wombeyan_granulated.csv --out /tmp/marble");
+            "--measured data/lab/wombeyan_granulated.csv --out /tmp/marble");
   a->callback([analyze] { run_analysis(*analyze, !analyze->out.empty()); });
 
   // The shipped data, by a relative path when run from the checkout (reports then name
@@ -94,11 +94,13 @@ void add_rockmass_commands(CLI::App& app) {
   };
   auto report = std::make_shared<AnalyzeOptions>();
   report->intact = shipped("wombeyan_intact.csv");
-  report->damaged = shipped("wombeyan_granulated.csv");
+  report->measured = shipped("wombeyan_granulated.csv");
   report->out = "reports/marble";
   auto* r = app.add_subcommand("report", "The Figure-12 report on the shipped Wombeyan marble data");
-  r->add_option("--intact", report->intact, "intact-rock lab CSV")->capture_default_str();
-  r->add_option("--damaged", report->damaged, "damaged lab CSV")->capture_default_str();
+  r->add_option("--intact", report->intact, "intact-rock lab CSV")->check(CLI::ExistingFile)->capture_default_str();
+  add_renamed_option(r, "--measured", "--damaged", report->measured, "measured rock-mass (damaged) lab CSV")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   r->add_option("--out", report->out, "output folder")->capture_default_str();
   r->add_flag("--json", report->as_json, "print the analysis as JSON instead of the Markdown summary");
   add_analysis_options(r, *report);

@@ -1,5 +1,7 @@
 #include "common/error.hpp"
 
+#include "common/assert.hpp"
+
 #include <cmath>
 
 namespace gbmlab {
@@ -45,6 +47,10 @@ void require_positive(double value, const std::string& field) {
 void require_non_negative(double value, const std::string& field) {
   require_finite(value, field);
   if (value < 0) throw_input_error("", 0, field, "must not be negative, got {}", value);
+}
+
+void internal_error(const char* file, int line, const char* condition, const std::string& what) {
+  throw InternalError(fmt::format("{}:{}: {} ({} does not hold)", file, line, what, condition));
 }
 
 }  // namespace gbmlab

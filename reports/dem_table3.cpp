@@ -79,6 +79,15 @@ std::string table3_csv(const std::vector<Table3Row>& rows) {
   return csv;
 }
 
+nlohmann::json table3_json(const std::vector<Table3Row>& rows) {
+  auto out = nlohmann::json::array();
+  for (const auto& r : rows)
+    out.push_back({{"material", r.material}, {"property", r.property}, {"lab", r.lab}, {"paper_gbm", r.paper_gbm},
+                   {"gbmlab_mean", r.mean}, {"gbmlab_sd", r.sd}, {"n_seeds", r.n}, {"ratio_to_paper_gbm", r.ratio},
+                   {"aim", r.aim}, {"within_aim", r.within_aim}});
+  return out;
+}
+
 std::string table3_markdown(const std::vector<Table3Row>& rows) {
   std::string md =
       "| material | property | lab | paper GBM | gbmlab (mean ± sd) | seeds | gbmlab / paper GBM | aim |\n"

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "common/output_files.hpp"
 #include "rockmass/lab_data.hpp"
 
@@ -53,6 +55,7 @@ std::vector<Table3Row> table3_rows(const std::vector<PublishedValue>& paper, con
 
 std::string table3_csv(const std::vector<Table3Row>& rows);
 std::string table3_markdown(const std::vector<Table3Row>& rows);
+nlohmann::json table3_json(const std::vector<Table3Row>& rows);
 // material,source(gbmlab|lab),test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa: every envelope point.
 std::string envelopes_csv(const std::vector<SimulatedMaterial>& sims);
 

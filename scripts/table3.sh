@@ -37,5 +37,5 @@ cp "$runs/granulated_confined/triaxial.csv" reports/dem_marble/triaxial_granulat
 # run on the virtual lab's intact and granulated marble.
 $gbmlab hb fit reports/dem_marble/triaxial_intact.csv --tension exclude --json > reports/dem_marble/hb_fit_intact.json
 $gbmlab rockmass analyze --intact reports/dem_marble/triaxial_intact.csv \
-  --damaged reports/dem_marble/triaxial_granulated_confined_seed1.csv --out reports/dem_marble/rockmass --force > /dev/null
+  --measured reports/dem_marble/triaxial_granulated_confined_seed1.csv --out reports/dem_marble/rockmass --force > /dev/null
 echo "gbmlab table3: reports/dem_marble/ (table3.md, envelopes.png, crack pictures); runs in $runs/"

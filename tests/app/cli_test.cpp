@@ -18,8 +18,9 @@ struct Run {
   std::string out;  // stdout and stderr together
 };
 
-Run gbmlab(const std::string& args) {
-  const std::string cmd = std::string(GBMLAB_BINARY_DIR "/gbmlab ") + args + " 2>&1";
+// stdout and stderr together, or stdout alone (for JSON beside progress lines).
+Run gbmlab(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(GBMLAB_BINARY_DIR "/gbmlab ") + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
   Run run;
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -42,7 +43,7 @@ std::filesystem::path scratch(const char* name) {
 }  // namespace
 
 TEST_CASE("cli: hb params prints the paper's GSI-75 numbers as JSON") {
-  const auto r = gbmlab("hb params --sigma-ci 74 --mi 6.6 --gsi 75 --json");
+  const auto r = gbmlab("hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 75 --json");
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["s"].get<double>() == doctest::Approx(0.0622).epsilon(0.001));
@@ -50,16 +51,19 @@ TEST_CASE("cli: hb params prints the paper's GSI-75 numbers as JSON") {
   for (const char* key : {"m_b", "a", "sigma_t_MPa", "sigma_cm_MPa", "c_MPa", "phi_deg", "E_rm_GPa"})
     CHECK(j.contains(key));
   CHECK(j["sigma3_max_MPa"].get<double>() == doctest::Approx(74 / 4.0));
-  const auto with_ei = nlohmann::json::parse(gbmlab("hb params --sigma-ci 74 --mi 6.6 --gsi 75 --ei-GPa 67 --json").out);
+  const auto with_ei = nlohmann::json::parse(gbmlab("hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 75 --ei-GPa 67 --json").out);
+  // The spelling without the unit still works for one release (hidden), and gives the same numbers.
+  CHECK(nlohmann::json::parse(gbmlab("hb params --sigma-ci 74 --mi 6.6 --gsi 75 --json").out) == j);
+  CHECK(gbmlab("hb params --help").out.find("--sigma-ci ") == std::string::npos);
   CHECK(with_ei["E_rm_basis"].get<std::string>().find("generalized") != std::string::npos);
 }
 
 TEST_CASE("cli: gsi back and hb fit") {
-  const auto back = gbmlab("gsi back --sigma-ci 74 --mi 6.6 --ucs-MPa 18.5 --json");
+  const auto back = gbmlab("gsi back --sigma-ci-MPa 74 --mi 6.6 --ucs-MPa 18.5 --json");
   REQUIRE(back.code == 0);
   CHECK(nlohmann::json::parse(back.out)["gsi"].get<double>() == doctest::Approx(75.1).epsilon(0.002));
 
-  const auto fit = gbmlab("hb fit " + kData + "zigong_sandstone.csv --loss huber --loss-scale 5 --json");
+  const auto fit = gbmlab("hb fit " + kData + "zigong_sandstone.csv --loss huber --loss-scale-MPa 5 --json");
   REQUIRE(fit.code == 0);
   const auto j = nlohmann::json::parse(fit.out);
   CHECK(j["converged"] == true);
@@ -67,7 +71,7 @@ TEST_CASE("cli: gsi back and hb fit") {
   CHECK(j["sigma_ci_MPa"]["std_err"].get<double>() > 0);
   CHECK(j["r2"].get<double>() > 0.98);
 
-  const auto rm = gbmlab("hb fit " + kData + "wombeyan_granulated.csv --mode rockmass --sigma-ci 74 --mi 6.6 --json");
+  const auto rm = gbmlab("hb fit " + kData + "wombeyan_granulated.csv --mode rockmass --sigma-ci-MPa 74 --mi 6.6 --json");
   REQUIRE(rm.code == 0);
   const auto k = nlohmann::json::parse(rm.out);
   for (const char* key : {"gsi", "m_b", "s", "a"}) CHECK(k[key].contains("std_err"));
@@ -79,16 +83,25 @@ TEST_CASE("cli: bad input gives file, line and field and exit 1") {
   const auto r = gbmlab("hb fit " + (dir / "bad.csv").string());
   CHECK(r.code == 1);
   CHECK(r.out.find("bad.csv:3: sigma1_MPa: not a finite number: 'oops'") != std::string::npos);
-  CHECK(gbmlab("hb params --sigma-ci -74 --mi 6.6 --gsi 75").code == 1);
-  CHECK(gbmlab("hb params --sigma-ci 74 --mi 6.6 --gsi 120").out.find("--gsi: must lie in [0, 100]") != std::string::npos);
-  CHECK(gbmlab("hb fit " + kData + "wombeyan_intact.csv --loss l1").code == 1);
-  CHECK(gbmlab("hb params --sigma-ci 74").code == 2);  // usage error
-  CHECK(gbmlab("gsi back --sigma-ci 74 --mi 6.6 --ucs-MPa 90").code == 3);  // stronger than intact: no GSI
+  CHECK(gbmlab("hb params --sigma-ci-MPa -74 --mi 6.6 --gsi 75").code == 1);
+  CHECK(gbmlab("hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 120").out.find("--gsi: must lie in [0, 100]") != std::string::npos);
+  // Usage errors (exit 2): a choice not offered, a missing option, a directory for a file.
+  const auto loss = gbmlab("hb fit " + kData + "wombeyan_intact.csv --loss l1");
+  CHECK(loss.code == 2);
+  CHECK(loss.out.find("--loss: l1 not in {squared,huber,cauchy}") != std::string::npos);
+  const auto missing = gbmlab("hb params --sigma-ci-MPa 74");
+  CHECK(missing.code == 2);
+  CHECK(missing.out.find("--mi is required") != std::string::npos);
+  CHECK(gbmlab("hb params --mi 6.6 --gsi 75").out.find("--sigma-ci-MPa is required") != std::string::npos);
+  const auto dir_as_file = gbmlab("hb fit " + kData);
+  CHECK(dir_as_file.code == 2);
+  CHECK(dir_as_file.out.find("is actually a directory") != std::string::npos);
+  CHECK(gbmlab("gsi back --sigma-ci-MPa 74 --mi 6.6 --ucs-MPa 90").code == 3);  // stronger than intact: no GSI
 }
 
 TEST_CASE("cli: rockmass analyze writes a report once and refuses to overwrite it") {
   const auto dir = scratch("cli_report");
-  const std::string args = "rockmass analyze --intact " + kData + "wombeyan_intact.csv --damaged " + kData +
+  const std::string args = "rockmass analyze --intact " + kData + "wombeyan_intact.csv --measured " + kData +
                            "wombeyan_granulated.csv --no-plot --json --out " + (dir / "marble").string();
   const auto first = gbmlab(args);
   REQUIRE(first.code == 0);
@@ -98,6 +111,10 @@ TEST_CASE("cli: rockmass analyze writes a report once and refuses to overwrite i
   CHECK(second.code == 1);
   CHECK(second.out.find("refusing to overwrite") != std::string::npos);
   CHECK(gbmlab(args + " --force").code == 0);
+  // --damaged, the name before --measured, still works.
+  std::string old = args;
+  old.replace(old.find("--measured"), 10, "--damaged");
+  CHECK(gbmlab(old + " --force").code == 0);
 }
 
 TEST_CASE("cli: dem scene runs a scene and names the field of a bad one") {
@@ -126,8 +143,8 @@ TEST_CASE("cli: diagnose names the effects as JSON, and refuses unknown models a
   CHECK(j["confined"]["shrink_fraction"].get<double>() > 0.7);
   CHECK(j["gap_after"].get<double>() < j["gap_before"].get<double>());
   const auto model = gbmlab("diagnose --model mohr " + data);
-  CHECK(model.code == 1);
-  CHECK(model.out.find("--model: unknown model 'mohr'") != std::string::npos);
+  CHECK(model.code == 2);
+  CHECK(model.out.find("--model: mohr not in {hb-gsi") != std::string::npos);
   const auto effect = gbmlab("diagnose " + data + " --effects interlock,wobble");
   CHECK(effect.code == 1);
   CHECK(effect.out.find("unknown effect 'wobble'") != std::string::npos);
@@ -168,5 +185,9 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(slower.code == 1);
   CHECK(slower.out.find("platen_velocity_m_s") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
-               (dir / "bad").string()).code == 1);
+               (dir / "bad").string()).code == 2);
+  // Every dem command prints JSON on request: here the suite's rows.
+  const auto as_json = nlohmann::json::parse(gbmlab(suite + " --force --json", false).out);
+  CHECK(as_json["rows"].size() == 4);
+  CHECK(as_json["rows"][0]["test"] == "tension");
 }

@@ -1,0 +1,83 @@
+#include "app/options.hpp"
+
+#include <csignal>
+#include <thread>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "common/error.hpp"
+
+namespace gbmlab::app {
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+}  // namespace
+
+void require_options(CLI::App* c, std::vector<CLI::Option*> options) {
+  c->parse_complete_callback([c, options] {
+    for (const auto* o : options) {
+      bool given = o->count() > 0;
+      for (const auto* other : o->get_excludes()) given |= other->count() > 0;  // its old spelling
+      if (!given) throw CLI::RequiredError(o->get_name());
+    }
+    (void)c;
+  });
+}
+
+std::vector<CLI::Option*> add_gsi_options(CLI::App* c, GsiOptions& o, bool with_gsi) {
+  std::vector<CLI::Option*> required{add_renamed_option(c, "--sigma-ci-MPa", "--sigma-ci", o.sigma_ci_MPa, "intact UCS sigma_ci [MPa]"),
+                                     c->add_option("--mi", o.m_i, "intact Hoek-Brown constant m_i [-]")};
+  if (with_gsi) required.push_back(c->add_option("--gsi", o.gsi, "Geological Strength Index [0-100]"));
+  c->add_option("--D", o.D, "disturbance factor [0-1] (default 0)");
+  c->add_option("--Cm", o.C_m, "degradation constant C_m (default 28 - 14 D)");
+  c->add_option("--Cs", o.C_s, "degradation constant C_s (default 9 - 3 D)");
+  return required;
+}
+
+rockmass::GsiDef checked(const GsiOptions& o) {
+  require_positive(o.sigma_ci_MPa, "--sigma-ci-MPa");
+  require_positive(o.m_i, "--mi");
+  require_range(o.gsi, 0, 100, "--gsi");
+  require_range(o.D, 0, 1, "--D");
+  if (o.C_m) require_positive(*o.C_m, "--Cm");
+  if (o.C_s) require_positive(*o.C_s, "--Cs");
+  return {o.gsi, o.m_i, o.D, o.C_m, o.C_s};
+}
+
+void add_loss_options(CLI::App* c, LossOptions& o, const std::string& scope) {
+  c->add_option("--loss", o.loss, "squared | huber | cauchy (robust losses down-weight outliers), " + scope)
+      ->check(CLI::IsMember({"squared", "huber", "cauchy"}))
+      ->capture_default_str();
+  add_renamed_option(c, "--loss-scale-MPa", "--loss-scale", o.scale_MPa, "residual [MPa] where a robust loss starts to bend")
+      ->capture_default_str();
+}
+
+fitting::FitDef fit_def(const LossOptions& o) {
+  const auto loss = fitting::parse_loss(o.loss);
+  if (!loss) throw_input_error("", 0, "--loss", "unknown loss '{}' (squared, huber or cauchy)", o.loss);
+  require_positive(o.scale_MPa, "--loss-scale-MPa");
+  return {.loss = *loss, .loss_scale = o.scale_MPa};
+}
+
+CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads) {
+  return c->add_option("--threads", threads, "OpenMP threads, at most the cores (default: OMP_NUM_THREADS)");
+}
+
+void apply_threads(const std::optional<int>& threads) {
+  if (!threads) return;
+  if (*threads < 1) throw_input_error("", 0, "--threads", "must be at least 1, got {}", *threads);
+  const int cores = std::max(1, omp_get_num_procs());
+  int n = *threads;
+  if (n > cores) {
+    fmt::print(stderr, "gbmlab: --threads {} capped at the {} core(s) of this machine (more threads only wait)\n", n, cores);
+    n = cores;
+  }
+  omp_set_num_threads(n);
+}
+
+InterruptScope::InterruptScope() : previous_(std::signal(SIGINT, on_interrupt)) { g_interrupted = false; }
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
+
+}  // namespace gbmlab::app

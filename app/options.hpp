@@ -1,0 +1,66 @@
+#pragma once
+// What every command's options share: one grammar. Flags carry their unit as the CSV columns do
+// (--sigma-ci-MPa, --platen-velocity-m-s); the spellings before units joined the names stay for
+// one release as hidden aliases. Choices are checked by CLI11 validators (a usage error, exit 2),
+// values by the libraries (bad input, exit 1). Threads are capped at the cores there are, and a
+// Ctrl-C during a run is caught by one scope guard.
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fitting/least_squares.hpp"
+#include "rockmass/gsi.hpp"
+
+namespace gbmlab::app {
+
+// `name` with its unit; `old` kept as a hidden alias of the same value.
+template <typename T>
+CLI::Option* add_renamed_option(CLI::App* c, const std::string& name, const std::string& old, T& value,
+                                const std::string& help) {
+  auto* o = c->add_option(name, value, help);
+  o->excludes(c->add_option(old, value, "old spelling of " + name)->group(""));
+  return o;
+}
+// Each of these options must be given under one of its spellings (checked when parsing ends).
+void require_options(CLI::App* c, std::vector<CLI::Option*> options);
+
+// sigma_ci, m_i, GSI, D, C_m, C_s, as `hb params`, `gsi back` and the rock-mass fits take them.
+struct GsiOptions {
+  double sigma_ci_MPa = 0, m_i = 0, gsi = 0, D = 0;
+  std::optional<double> C_m, C_s;
+};
+// Adds --sigma-ci-MPa and --mi (required when `required`), --gsi (when with_gsi), --D, --Cm, --Cs.
+std::vector<CLI::Option*> add_gsi_options(CLI::App* c, GsiOptions& o, bool with_gsi);
+rockmass::GsiDef checked(const GsiOptions& o);
+
+// The loss of a fit: --loss squared|huber|cauchy and --loss-scale-MPa.
+struct LossOptions {
+  std::string loss = "squared";
+  double scale_MPa = 1.0;
+};
+void add_loss_options(CLI::App* c, LossOptions& o, const std::string& scope);
+fitting::FitDef fit_def(const LossOptions& o);
+
+// --threads N: OpenMP threads for this process, at most the cores there are (more only add
+// waiting; a warning says so). Unset: OMP_NUM_THREADS or the default.
+CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads);
+void apply_threads(const std::optional<int>& threads);
+
+// Ctrl-C while it lives sets a flag a run polls; the previous handler is back when it ends.
+class InterruptScope {
+public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool requested() const { return flag()->load(); }
+
+private:
+  void (*previous_)(int);
+};
+
+}  // namespace gbmlab::app
