@@ -34,22 +34,27 @@ namespace gbmlab::dem {
 using ModelId = std::uint8_t;
 enum class ContactKind : std::uint8_t { contact, bond, joint };
 
+// A contact's output slot, read by the per-particle sums: force on B, moments on A and B, packed
+// because the sums read them together (one cache line per contact instead of four).
+struct ContactOutput {
+  double fx = 0, fy = 0;  // [N]
+  double mA = 0, mB = 0;  // [N m]
+};
+
 struct ContactColumns {
   std::vector<std::uint32_t> i, j;  // i < j; A = i, B = j
   std::vector<ModelId> model;
   std::vector<BondState> bond;
   std::vector<std::uint32_t> row;   // in the model's table
   std::vector<double> Fn, Fs;       // [N]
-  // per-step output slots: force on B and moments on A and B (summed per particle afterwards)
-  std::vector<double> out_fx, out_fy, out_mA, out_mB;
+  // per-step output slots (summed per particle afterwards)
+  std::vector<ContactOutput> out;
   std::vector<BreakMode> out_break;
 
   std::size_t size() const { return i.size(); }
   static constexpr auto columns = std::make_tuple(&ContactColumns::i, &ContactColumns::j, &ContactColumns::model,
                                                   &ContactColumns::bond, &ContactColumns::row, &ContactColumns::Fn,
-                                                  &ContactColumns::Fs, &ContactColumns::out_fx, &ContactColumns::out_fy,
-                                                  &ContactColumns::out_mA, &ContactColumns::out_mB,
-                                                  &ContactColumns::out_break);
+                                                  &ContactColumns::Fs, &ContactColumns::out, &ContactColumns::out_break);
 };
 
 // What a new contact's init sees of its pair.
@@ -62,21 +67,15 @@ struct PairInfo {
 
 // What a model's force loop reads and writes besides its own table.
 struct ForcePass {
-  const ParticleStore& p;
+  const Kinematics* particles;  // packed copy of the particles' hot state
   ContactColumns& c;
   double dt = 0;         // [s]
   double thickness = 1;  // [m]
 
-  PairMotion motion(std::uint32_t k) const {
-    return pair_motion(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.w.data(), p.radius.data(), c.i[k], c.j[k],
-                       dt);
-  }
-  // The output slots of contact k from a force (Fn, Fs) in the frame (fx, fy) and a moment M on B.
+  PairMotion motion(std::uint32_t k) const { return pair_motion(particles[c.i[k]], particles[c.j[k]], dt); }
+  // The output slot of contact k from a force (Fn, Fs) in the contact frame and a moment M on B.
   void output(std::uint32_t k, const PairMotion& m, double Fn, double Fs, double M = 0) const {
-    c.out_fx[k] = Fn * m.nx - Fs * m.ny;
-    c.out_fy[k] = Fn * m.ny + Fs * m.nx;
-    c.out_mA[k] = -m.LA * Fs - M;
-    c.out_mB[k] = -m.LB * Fs + M;
+    c.out[k] = {Fn * m.nx - Fs * m.ny, Fn * m.ny + Fs * m.nx, -m.LA * Fs - M, -m.LB * Fs + M};
   }
 };
 

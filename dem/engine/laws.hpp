@@ -41,18 +41,24 @@ struct PairMotion {
   Increment in_contact_frame() const { return in_frame(nx, ny); }
 };
 
-// Particle columns are passed in, not a store, so the kernels stay independent of the world.
-inline PairMotion pair_motion(const double* x, const double* y, const double* vx, const double* vy, const double* w,
-                              const double* radius, std::uint32_t a, std::uint32_t b, double dt) {
+// What a contact reads of one particle, packed (one or two cache lines instead of six).
+struct Kinematics {
+  double x = 0, y = 0;    // [m]
+  double vx = 0, vy = 0;  // [m/s]
+  double w = 0;           // [rad/s]
+  double r = 0;           // [m]
+};
+
+inline PairMotion pair_motion(const Kinematics& A, const Kinematics& B, double dt) {
   PairMotion m;
-  const double dx = x[b] - x[a], dy = y[b] - y[a];
+  const double dx = B.x - A.x, dy = B.y - A.y;
   const double d = std::sqrt(dx * dx + dy * dy);
   m.nx = d > 0 ? dx / d : 1.0, m.ny = d > 0 ? dy / d : 0.0;
-  m.gap = d - radius[a] - radius[b];
-  m.LA = radius[a] + 0.5 * m.gap, m.LB = radius[b] + 0.5 * m.gap;
-  m.dUx = (vx[b] + w[b] * m.LB * m.ny - (vx[a] - w[a] * m.LA * m.ny)) * dt;
-  m.dUy = (vy[b] - w[b] * m.LB * m.nx - (vy[a] + w[a] * m.LA * m.nx)) * dt;
-  m.rotation = (w[b] - w[a]) * dt;
+  m.gap = d - A.r - B.r;
+  m.LA = A.r + 0.5 * m.gap, m.LB = B.r + 0.5 * m.gap;
+  m.dUx = (B.vx + B.w * m.LB * m.ny - (A.vx - A.w * m.LA * m.ny)) * dt;
+  m.dUy = (B.vy - B.w * m.LB * m.nx - (A.vy + A.w * m.LA * m.nx)) * dt;
+  m.rotation = (B.w - A.w) * dt;
   return m;
 }
 

@@ -242,9 +242,17 @@ bool moved_beyond_skin(const World& w) {
 // Every model's kernel over its own rows, all in one parallel region (each loop is an
 // `omp for nowait`): a contact writes only its own slots.
 void contact_forces(World& w, double dt) {
-  ForcePass f{w.particles, w.contacts, dt, w.def.thickness};
+  const auto& p = w.particles;
+  auto& kin = w.kinematics;
+  kin.resize(p.size());
+  ForcePass f{kin.data(), w.contacts, dt, w.def.thickness};
+  const std::size_t n = p.size();
 #pragma omp parallel
-  for_each_model([&]<typename M>() { M::forces(f, w.contacts.of<M>()); });
+  {
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < n; ++q) kin[q] = {p.x[q], p.y[q], p.vx[q], p.vy[q], p.w[q], p.radius[q]};
+    for_each_model([&]<typename M>() { M::forces(f, w.contacts.of<M>()); });
+  }
 }
 
 void wall_forces(World& w, double dt) {
@@ -285,10 +293,11 @@ void sum_forces(World& w) {
     double fx = 0, fy = 0, m = 0;
     for (std::uint32_t e = nb.offset[q]; e < nb.offset[q + 1]; ++e) {
       const std::uint32_t k = nb.contact[e];
+      const auto& o = c.out[k];
       if (nb.is_B[e]) {
-        fx += c.out_fx[k], fy += c.out_fy[k], m += c.out_mB[k];
+        fx += o.fx, fy += o.fy, m += o.mB;
       } else {
-        fx -= c.out_fx[k], fy -= c.out_fy[k], m += c.out_mA[k];
+        fx -= o.fx, fy -= o.fy, m += o.mA;
       }
     }
     for (std::uint32_t k = nb.wall_offset[q]; k < nb.wall_offset[q + 1]; ++k)

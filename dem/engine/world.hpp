@@ -74,6 +74,7 @@ struct World {
   WallContactStore wall_contacts;
   NeighbourData neighbours;
   std::vector<BreakEvent> events;
+  std::vector<Kinematics> kinematics;  // scratch: the particles' hot state, packed for the contact loop
   std::int64_t step = 0;
   double time = 0;          // [s]
   double dt = 0;            // [s] current timestep

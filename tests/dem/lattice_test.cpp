@@ -98,7 +98,7 @@ Eigen::Matrix2d interior_stress(const Lattice& L, int margin) {
       for (std::uint32_t e = w.neighbours.offset[q]; e < w.neighbours.offset[q + 1]; ++e) {
         const auto k = w.neighbours.contact[e];
         const auto a = w.contacts.i[k], b = w.contacts.j[k];
-        const Eigen::Vector2d f(w.contacts.out_fx[k], w.contacts.out_fy[k]);
+        const Eigen::Vector2d f(w.contacts.out[k].fx, w.contacts.out[k].fy);
         const Eigen::Vector2d l(w.particles.x[b] - w.particles.x[a], w.particles.y[b] - w.particles.y[a]);
         s += 0.5 * f * l.transpose();
       }

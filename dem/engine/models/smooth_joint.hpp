@@ -195,10 +195,7 @@ inline JointGeometry joint_geometry(const JointDef& d, const PairInfo& pair) {
 inline void joint_output(const ForcePass& f, std::uint32_t k, const PairMotion& m, double jx, double jy, double Fn, double Fs) {
   const double fx = Fn * jx - Fs * jy, fy = Fn * jy + Fs * jx;
   const double cross = m.nx * fy - m.ny * fx;  // n x F
-  f.c.out_fx[k] = fx;
-  f.c.out_fy[k] = fy;
-  f.c.out_mA[k] = -m.LA * cross;
-  f.c.out_mB[k] = -m.LB * cross;
+  f.c.out[k] = {fx, fy, -m.LA * cross, -m.LB * cross};
 }
 
 // ---------------------------------------------------------------- model
