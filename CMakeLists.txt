@@ -1,6 +1,6 @@
 # gbmlab: a 2D grain-based DEM virtual rock lab and a Hoek-Brown/GSI rock-mass library.
 # One library target per folder; the folder list is the architecture:
-#   common <- dem ;  common <- fitting <- rockmass <- reports <- app
+#   common <- dem/engine <- dem/lab ;  common <- fitting <- rockmass <- reports ;  ensemble ;  all <- app
 cmake_minimum_required(VERSION 3.25)
 project(gbmlab VERSION 0.1.0 LANGUAGES CXX)
 
@@ -27,9 +27,11 @@ find_package(CLI11 2 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 add_subdirectory(common)
 add_subdirectory(dem)
+add_subdirectory(ensemble)
 add_subdirectory(fitting)
 add_subdirectory(rockmass)
 add_subdirectory(reports)

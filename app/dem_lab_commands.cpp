@@ -12,6 +12,7 @@
 
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "ensemble/runner.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/output_files.hpp"
@@ -93,25 +94,36 @@ void run_specimen(const SpecimenOptions& o) {
   say(fmt::format("specimen written to {}/", o.out));
 }
 
-struct TestOptions {
-  SpecimenOptions specimen;
-  std::string test = "ucs";
-  double sigma3_MPa = 0, platen_velocity = 0.025, strain_limit = 0.02;
+// How a test loads and when it stops: the same for one test and for every test of a suite.
+struct LoadingOptions {
+  std::string loading = "fixed";
+  double platen_velocity = 0.025, fast_factor = 4, strain_limit = 0.02;
   std::optional<double> stop_fraction;
 };
 
-LabDef lab_def(const TestOptions& o) {
+struct TestOptions {
+  SpecimenOptions specimen;
+  std::string test = "ucs";
+  double sigma3_MPa = 0;
+  LoadingOptions loading;
+};
+
+LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions& o) {
   LabDef d;
-  if (o.test == "tension") d.test = LabTest::tension;
-  else if (o.test == "ucs") d.test = LabTest::ucs;
-  else if (o.test == "biaxial") d.test = LabTest::biaxial;
-  else throw_input_error("", 0, "--test", "unknown test '{}' (tension, ucs or biaxial)", o.test);
-  if (d.test == LabTest::biaxial) require_positive(o.sigma3_MPa, "--sigma3-MPa");
-  else if (o.sigma3_MPa != 0) throw_input_error("", 0, "--sigma3-MPa", "only a biaxial test takes a confinement");
-  d.sigma3 = from_MPa(o.sigma3_MPa);
+  if (test == "tension") d.test = LabTest::tension;
+  else if (test == "ucs") d.test = LabTest::ucs;
+  else d.test = LabTest::biaxial;
+  if (d.test == LabTest::biaxial) require_positive(sigma3_MPa, "--sigma3-MPa");
+  else if (sigma3_MPa != 0) throw_input_error("", 0, "--sigma3-MPa", "only a biaxial test takes a confinement");
+  d.sigma3 = from_MPa(sigma3_MPa);
   require_positive(o.platen_velocity, "--platen-velocity-m-s");
   d.platen_velocity = o.platen_velocity;
+  d.loading = o.loading == "adaptive" ? Loading::adaptive : Loading::fixed;
+  require_range(o.fast_factor, 1, 100, "--fast-factor");
+  d.fast_factor = o.fast_factor;
+  require_range(o.strain_limit, 1e-6, 0.5, "--strain-limit");
   d.strain_limit = o.strain_limit;
+  if (o.stop_fraction) require_range(*o.stop_fraction, 0, 0.99, "--stop-fraction");
   d.stop_fraction = o.stop_fraction;
   return d;
 }
@@ -123,26 +135,25 @@ std::vector<std::string> test_files(bool with_plot) {
   return f;
 }
 
-// One test into dir; returns its summary.
+// One test into dir; returns its summary. A finished test's folder holds summary.json (written
+// last, atomically); an interrupted one holds interrupted.json instead, so a rerun redoes it.
 nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& def, const fs::path& dir, bool force,
-                       bool with_plot) {
+                       bool with_plot, const std::atomic<bool>* stop, const std::string& who = "") {
   auto w = build_world(s, m);
-  const auto c = counts(s);
-  InterruptScope interrupt;
   LabResult r;
   try {
     r = run_lab_test(
         w, def,
-        [](const LabProgress& p) {
-          say(fmt::format("{} step {}: axial strain {:.4g}, stress {:.4g} MPa, peak {:.4g} MPa, {:.0f} s, <= {:.0f} s left",
-                          p.stage, p.step, p.axial_strain, to_MPa(p.axial_stress), to_MPa(p.peak_stress), p.wall_seconds,
-                          p.eta_seconds));
+        [&who](const LabProgress& p) {
+          say(fmt::format("{}{} step {}: axial strain {:.4g}, stress {:.4g} MPa, peak {:.4g} MPa, {:.0f} s, <= {:.0f} s left",
+                          who, p.stage, p.step, p.axial_strain, to_MPa(p.axial_stress), to_MPa(p.peak_stress),
+                          p.wall_seconds, p.eta_seconds));
         },
-        interrupt.flag());
+        stop);
   } catch (const SimulationError& e) {
     throw NumericalFailure(fmt::format("{} test: {}", lab_test_name(def.test), e.what()));
   }
-  const auto summary = lab_summary(r, c, m.file);
+  const auto summary = lab_summary(r, s, m.file);
   OutputSet out(dir, force);
   out.add("stress_strain.csv", stress_strain_csv(r));
   out.add("cracks.csv", cracks_csv(r));
@@ -151,9 +162,10 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
   out.add("grains.dat", grains_gnuplot_data(s));
   out.add("cracks.dat", cracks_gnuplot_data(r, 2 * std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size())));
   out.add("cracks.gp", crack_picture_script(r, s));
-  out.add("summary.json", summary.dump(2) + "\n");  // last: its presence marks a finished run
+  out.add(r.interrupted ? "interrupted.json" : "summary.json", summary.dump(2) + "\n");  // last
   if (with_plot) out.reserve("cracks.png");
   out.commit();
+  if (!r.interrupted) fs::remove(dir / "interrupted.json");
   if (with_plot) reports::run_gnuplot(dir, "cracks.gp", {"cracks.png"});
   if (r.interrupted) throw Interrupted(fmt::format("interrupted; {} holds the test up to the interruption", dir.string()));
   return summary;
@@ -178,14 +190,15 @@ std::string test_text(const nlohmann::json& j) {
 void run_test(const TestOptions& o) {
   apply_threads(o.specimen.threads);
   const auto m = load_material(o.specimen.material, o.specimen.set);
-  const auto def = lab_def(o);
+  const auto def = lab_def(o.test, o.sigma3_MPa, o.loading);
   const bool with_plot = !o.specimen.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
   OutputSet pre(o.specimen.out, o.specimen.force);
   for (const auto& f : test_files(with_plot)) pre.reserve(f);
   pre.check_writable();
   const auto s = specimen_for(o.specimen, m);
-  const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot);
+  InterruptScope interrupt;
+  const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot, interrupt.flag());
   print(o.specimen.as_json ? summary.dump(2) : test_text(summary));
   say(fmt::format("test written to {}/", o.specimen.out));
 }
@@ -195,20 +208,127 @@ struct SuiteOptions {
   std::vector<double> sigma3_MPa{0, 3.5, 10, 20, 35};
   bool tension = false;
   unsigned seeds = 1;
-  double platen_velocity = 0.025;
+  int jobs = 0;  // tests at a time on this machine; 0: the cores
+  LoadingOptions loading;
 };
+
+// One test of a suite: seed, settings, folder.
+struct Member {
+  unsigned seed = 1;
+  LabDef def;
+  std::string name;  // "seed2/biaxial_10MPa"
+  fs::path dir;
+};
+
+const char* kSpecimenFiles[] = {"specimen.json", "particles.csv", "bonds.csv", "grains.csv", "grain_polygons.csv"};
+
+bool specimen_complete(const fs::path& dir) {
+  for (const char* f : kSpecimenFiles)
+    if (!fs::exists(dir / f)) return false;
+  return true;
+}
+
+// A kept test must be the test this suite would run, or the table would mix materials, sizes or
+// loadings unseen.
+void check_kept(const nlohmann::json& kept, const fs::path& file, const MaterialDef& m, const SpecimenDef& size,
+                const LoadingOptions& o) {
+  auto refuse = [&](const char* field, const std::string& was, const std::string& now) {
+    throw_input_error(file.string(), 0, field, "kept run used {}, this suite {}; use another --out", was, now);
+  };
+  if (kept.value("material", std::string()) != m.file) refuse("material", kept.value("material", std::string("?")), m.file);
+  if (kept.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
+    refuse("platen_velocity_m_s", fmt::format("{} m/s", kept.value("platen_velocity_m_s", 0.0)), fmt::format("{} m/s", o.platen_velocity));
+  if (kept.value("loading", std::string("fixed")) != o.loading) refuse("loading", kept.value("loading", std::string("fixed")), o.loading);
+  if (kept.value("specimen_width_m", 0.0) != size.width || kept.value("specimen_height_m", 0.0) != size.height)
+    refuse("specimen_width_m", fmt::format("{:g} x {:g} mm", 1e3 * kept.value("specimen_width_m", 0.0), 1e3 * kept.value("specimen_height_m", 0.0)),
+           fmt::format("{:g} x {:g} mm", 1e3 * size.width, 1e3 * size.height));
+}
 
 void run_suite(const SuiteOptions& o) {
   apply_threads(o.specimen.threads);
   const auto m = load_material(o.specimen.material, o.specimen.set);
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
-  for (double s3 : o.sigma3_MPa)
+  if (o.jobs < 0) throw_input_error("", 0, "--jobs", "must not be negative");
+  for (std::size_t k = 0; k < o.sigma3_MPa.size(); ++k) {
+    const double s3 = o.sigma3_MPa[k];
     if (!(s3 >= 0) || !std::isfinite(s3)) throw_input_error("", 0, "--sigma3-MPa", "confinements must be >= 0, got {}", s3);
+    for (std::size_t j = 0; j < k; ++j)
+      if (o.sigma3_MPa[j] == s3) throw_input_error("", 0, "--sigma3-MPa", "{} MPa is given twice; seeds are the replicates", s3);
+  }
+  SpecimenDef size;
+  std::tie(size.width, size.height) = parse_size(o.specimen.size_mm, m);
   const bool with_plot = !o.specimen.no_plot && reports::gnuplot_available();
   const fs::path root = o.specimen.out;
   OutputSet table(root, o.specimen.force);
   table.reserve("triaxial.csv");
   table.check_writable();
+
+  // The members; finished ones (summary.json of this very suite) are kept.
+  std::vector<Member> members;
+  std::vector<LabDef> defs;
+  if (o.tension) defs.push_back(lab_def("tension", 0, o.loading));
+  for (double s3 : o.sigma3_MPa) defs.push_back(lab_def(s3 > 0 ? "biaxial" : "ucs", s3, o.loading));
+  for (unsigned seed = 1; seed <= o.seeds; ++seed)
+    for (const auto& def : defs) {
+      const auto test = def.test == LabTest::biaxial ? fmt::format("biaxial_{:g}MPa", to_MPa(def.sigma3)) : std::string(lab_test_name(def.test));
+      members.push_back({seed, def, fmt::format("seed{}/{}", seed, test), root / fmt::format("seed{}", seed) / test});
+    }
+  std::vector<std::optional<nlohmann::json>> summaries(members.size());
+  std::vector<unsigned> seeds_to_make;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const auto file = members[k].dir / "summary.json";
+    if (fs::exists(file)) {
+      summaries[k] = load_lab_summary(file);
+      check_kept(*summaries[k], file, m, size, o.loading);
+      say(fmt::format("{}: kept from an earlier run", members[k].name));
+      continue;
+    }
+    const auto spec = root / fmt::format("seed{}", members[k].seed) / "specimen";
+    if (!specimen_complete(spec) && std::find(seeds_to_make.begin(), seeds_to_make.end(), members[k].seed) == seeds_to_make.end())
+      seeds_to_make.push_back(members[k].seed);
+  }
+
+  // Specimens, then tests, each phase an ensemble (cores here, ranks under mpirun).
+  InterruptScope interrupt;
+  const ensemble::EnsembleDef run_def{o.jobs, interrupt.flag(), [](const std::string& line) { say(line); }};
+  std::vector<ensemble::Job> specimen_jobs;
+  for (unsigned seed : seeds_to_make)
+    specimen_jobs.push_back({fmt::format("seed{}/specimen", seed), [&, seed] {
+                               SpecimenOptions so = o.specimen;
+                               so.seed = seed;
+                               const auto s = specimen_for(so, m);
+                               OutputSet files(root / fmt::format("seed{}", seed) / "specimen", true);
+                               add_specimen_files(files, s, m, false);
+                               files.commit();
+                               return std::string("{}");
+                             }});
+  std::vector<std::string> failures;
+  for (const auto& r : ensemble::run_ensemble(specimen_jobs, run_def))
+    if (!r.ok) failures.push_back(fmt::format("{}: {}", r.name, r.error));
+  std::vector<ensemble::Job> test_jobs;
+  std::vector<std::size_t> test_member;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (summaries[k]) continue;
+    const auto& mem = members[k];
+    test_member.push_back(k);
+    test_jobs.push_back({mem.name, [&, k] {
+                           const auto& me = members[k];
+                           const auto s = load_specimen(root / fmt::format("seed{}", me.seed) / "specimen");
+                           return run_one(s, m, me.def, me.dir, true, with_plot, interrupt.flag(), me.name + ": ").dump();
+                         }});
+  }
+  if (failures.empty()) {
+    const auto outcomes = ensemble::run_ensemble(test_jobs, run_def);
+    for (std::size_t t = 0; t < outcomes.size(); ++t) {
+      if (outcomes[t].ok) summaries[test_member[t]] = nlohmann::json::parse(outcomes[t].result);
+      else failures.push_back(fmt::format("{}: {}", outcomes[t].name, outcomes[t].error));
+    }
+  }
+  if (!ensemble::is_root()) return;
+  if (interrupt.requested()) throw Interrupted(fmt::format("interrupted; finished tests in {} are kept for a rerun", root.string()));
+  if (!failures.empty())
+    throw NumericalFailure(fmt::format("{} of the suite's runs failed (the others are kept; triaxial.csv not written):\n  {}",
+                                       failures.size(), fmt::join(failures, "\n  ")));
 
   struct Key {
     std::string test;
@@ -216,81 +336,49 @@ void run_suite(const SuiteOptions& o) {
     bool operator<(const Key& k) const { return std::tie(test, sigma3) < std::tie(k.test, k.sigma3); }
   };
   std::map<Key, std::vector<std::pair<double, double>>> results;  // (sigma1 or -sigma_t, E_GPa)
-  for (unsigned seed = 1; seed <= o.seeds; ++seed) {
-    const fs::path seed_dir = root / fmt::format("seed{}", seed);
-    // Finished runs are kept: a rerun continues where an interrupted suite stopped.
-    std::optional<Specimen> specimen;
-    if (fs::exists(seed_dir / "specimen" / "specimen.json")) specimen = load_specimen(seed_dir / "specimen");
-    std::vector<LabDef> defs;
-    if (o.tension) defs.push_back(lab_def({o.specimen, "tension", 0, o.platen_velocity}));
-    for (double s3 : o.sigma3_MPa) defs.push_back(lab_def({o.specimen, s3 > 0 ? "biaxial" : "ucs", s3, o.platen_velocity}));
-    for (const auto& def : defs) {
-      const auto name = def.test == LabTest::biaxial ? fmt::format("biaxial_{:g}MPa", to_MPa(def.sigma3)) : lab_test_name(def.test);
-      const fs::path dir = seed_dir / name;
-      nlohmann::json summary;
-      if (fs::exists(dir / "summary.json")) {
-        summary = load_lab_summary(dir / "summary.json");
-        // A kept run must be the run this suite would make, or the table would mix materials or rates.
-        const auto kept = (dir / "summary.json").string();
-        if (summary.value("material", std::string()) != m.file)
-          throw_input_error(kept, 0, "material", "kept run used '{}', this suite '{}'; use another --out",
-                            summary.value("material", std::string()), m.file);
-        if (summary.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
-          throw_input_error(kept, 0, "platen_velocity_m_s", "kept run used {} m/s, this suite {} m/s; use another --out",
-                            summary.value("platen_velocity_m_s", 0.0), o.platen_velocity);
-        say(fmt::format("seed {} {}: kept from an earlier run", seed, name));
-      } else {
-        if (!specimen) {
-          SpecimenOptions so = o.specimen;
-          so.seed = seed;
-          specimen = specimen_for(so, m);
-          OutputSet files(seed_dir / "specimen", true);
-          add_specimen_files(files, *specimen, m, false);
-          files.commit();
-        }
-        say(fmt::format("seed {} {}", seed, name));
-        summary = run_one(*specimen, m, def, dir, true, with_plot);
-      }
-      const std::string test = summary.at("test");
-      const double s3 = test == "tension" ? 0.0 : summary.at("sigma3_MPa").get<double>();
-      const double value = test == "tension" ? summary.at("sigma3_MPa").get<double>() : summary.at("sigma1_MPa").get<double>();
-      results[{test == "biaxial" ? "triaxial" : test, s3}].emplace_back(value, summary.at("E_GPa").get<double>());
-    }
+  for (const auto& summary : summaries) {
+    const std::string test = summary->at("test");
+    const double s3 = test == "tension" ? 0.0 : summary->at("sigma3_MPa").get<double>();
+    const double value = test == "tension" ? summary->at("sigma3_MPa").get<double>() : summary->at("sigma1_MPa").get<double>();
+    results[{test == "biaxial" ? "triaxial" : test, s3}].emplace_back(value, summary->at("E_GPa").get<double>());
   }
   std::string csv = fmt::format(
-      "# Simulated by gbmlab dem suite: material {}, {} seed(s), specimen {}, platen velocity {} m/s.\n"
+      "# Simulated by gbmlab dem suite: material {}, {} seed(s), specimen {:g}x{:g} mm, {} loading, platen velocity {} m/s.\n"
       "# 2D biaxial tests stand for triaxial ones (sigma2 absent). Mean over seeds; sigma1_sd_MPa is the spread\n"
       "# (sample standard deviation; of sigma3 = -sigma_t for tension), empty with one seed.\n",
-      m.file, o.seeds, o.specimen.size_mm.empty() ? fmt::format("{:g}x{:g} mm", m.width * 1e3, m.height * 1e3) : o.specimen.size_mm + " mm",
-      o.platen_velocity);
+      m.file, o.seeds, size.width * 1e3, size.height * 1e3, o.loading.loading, o.loading.platen_velocity);
   csv += csv_line({"test", "sigma3_MPa", "sigma1_MPa", "E_GPa", "basis", "sigma1_sd_MPa", "n_seeds"});
+  nlohmann::json rows = nlohmann::json::array();
   for (const auto& [key, values] : results) {
     std::vector<double> strength, E;
     for (const auto& [v, e] : values) strength.push_back(v), E.push_back(e);
     const auto s = reports::seed_stats(strength);
-    const auto sd = s.n > 1 ? csv_number(s.sd) : std::string();
     const bool tension = key.test == "tension";
     csv += csv_line({key.test, csv_number(tension ? s.mean : key.sigma3), csv_number(tension ? 0.0 : s.mean),
-                     tension ? std::string() : csv_number(reports::seed_stats(E).mean), "simulated", sd,
-                     std::to_string(s.n)});
+                     tension ? std::string() : csv_number(reports::seed_stats(E).mean), "simulated",
+                     s.n > 1 ? csv_number(s.sd) : std::string(), std::to_string(s.n)});
+    rows.push_back({{"test", key.test}, {"sigma3_MPa", tension ? s.mean : key.sigma3}, {"sigma1_MPa", tension ? 0.0 : s.mean},
+                    {"sigma1_sd_MPa", reports::number_or_null(s.n > 1 ? s.sd : fitting::kNaN)}, {"n_seeds", s.n}});
   }
   table.add("triaxial.csv", csv);
   table.commit();
-  if (o.specimen.as_json) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& [key, values] : results) {
-      std::vector<double> strength;
-      for (const auto& v : values) strength.push_back(v.first);
-      const auto st = reports::seed_stats(strength);
-      rows.push_back({{"test", key.test}, {"sigma3_MPa", key.test == "tension" ? st.mean : key.sigma3},
-                      {"sigma1_MPa", key.test == "tension" ? 0.0 : st.mean}, {"sigma1_sd_MPa", reports::number_or_null(st.n > 1 ? st.sd : fitting::kNaN)},
-                      {"n_seeds", st.n}});
-    }
-    print(nlohmann::json{{"triaxial_csv", (root / "triaxial.csv").string()}, {"material", m.file}, {"rows", rows}}.dump(2));
-  } else {
-    print(csv);
-  }
+  print(o.specimen.as_json ? nlohmann::json{{"triaxial_csv", (root / "triaxial.csv").string()}, {"material", m.file}, {"rows", rows}}.dump(2)
+                           : csv);
   say(fmt::format("suite written to {}/triaxial.csv", root.string()));
+}
+
+void add_loading_options(CLI::App* c, LoadingOptions& o) {
+  c->add_option("--loading", o.loading,
+                "fixed: the platens at --platen-velocity-m-s throughout; adaptive: --fast-factor times faster while "
+                "the specimen is linear, slowing to --platen-velocity-m-s toward the peak")
+      ->check(CLI::IsMember({"fixed", "adaptive"}))
+      ->capture_default_str();
+  add_renamed_option(c, "--platen-velocity-m-s", "--platen-velocity", o.platen_velocity,
+                     "each platen or grip [m/s] (adaptive: the speed near the peak)")
+      ->capture_default_str();
+  c->add_option("--fast-factor", o.fast_factor, "adaptive: speed in the linear part, x --platen-velocity-m-s")->capture_default_str();
+  c->add_option("--strain-limit", o.strain_limit, "end the test at this axial strain (reported as the stop reason)")->capture_default_str();
+  c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
 }
 
 void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required) {
@@ -321,9 +409,7 @@ void add_dem_lab_commands(CLI::App& dem) {
   t->add_option("--test", to->test, "tension | ucs | biaxial")->check(CLI::IsMember({"tension", "ucs", "biaxial"}))->capture_default_str();
   t->add_option("--sigma3-MPa", to->sigma3_MPa, "confinement of a biaxial test [MPa]");
   t->add_option("--specimen", to->specimen.specimen_dir, "a folder written by 'dem specimen' (default: make one)");
-  add_renamed_option(t, "--platen-velocity-m-s", "--platen-velocity", to->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
-  t->add_option("--strain-limit", to->strain_limit, "end the test at this axial strain")->capture_default_str();
-  t->add_option("--stop-fraction", to->stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
+  add_loading_options(t, to->loading);
   t->footer("Example: gbmlab dem test --material data/dem/marble_intact.toml --test biaxial --sigma3-MPa 10 "
             "--size-mm 10x25 --out /tmp/biax10");
   t->callback([to] { run_test(*to); });
@@ -334,8 +420,11 @@ void add_dem_lab_commands(CLI::App& dem) {
   u->add_option("--sigma3-MPa", su->sigma3_MPa, "confinements; 0 is a UCS test")->delimiter(',')->capture_default_str();
   u->add_flag("--tension", su->tension, "add a direct tension test");
   u->add_option("--seeds", su->seeds, "specimens (seeds 1..N)")->capture_default_str();
-  add_renamed_option(u, "--platen-velocity-m-s", "--platen-velocity", su->platen_velocity, "each platen or grip [m/s]")->capture_default_str();
-  u->footer("Finished tests are kept: rerunning an interrupted suite continues where it stopped.\n"
+  u->add_option("--jobs", su->jobs, "tests at a time on this machine, one thread each (default: the cores); under mpirun one per rank");
+  add_loading_options(u, su->loading);
+  u->footer("Tests run side by side, one thread each (--jobs); under Open MPI, over the ranks of\n"
+            "  mpirun -np 8 --hostfile hosts gbmlab dem suite ... (the --out folder on a filesystem every rank sees).\n"
+            "Finished tests are kept: rerunning an interrupted suite continues where it stopped.\n"
             "Example: gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,5,10 --tension "
             "--size-mm 10x25 --out /tmp/suite && gbmlab hb fit /tmp/suite/triaxial.csv");
   u->callback([su] { run_suite(*su); });

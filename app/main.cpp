@@ -8,16 +8,20 @@
 
 #include "app/command.hpp"
 #include "common/error.hpp"
+#include "common/assert.hpp"
 #include "dem/engine/step.hpp"
+#include "ensemble/runner.hpp"
 
 namespace gbmlab::app {
 void print(const std::string& text) {
+  if (!ensemble::is_root()) return;  // under mpirun only rank 0 speaks for the run
   std::fwrite(text.data(), 1, text.size(), stdout);
   if (!text.empty() && text.back() != '\n') std::fputc('\n', stdout);
 }
 }  // namespace gbmlab::app
 
 int main(int argc, char** argv) {
+  gbmlab::ensemble::EnsembleSession mpi(argc, argv);
   CLI::App app{"gbmlab: a grain-based DEM virtual rock lab and Hoek-Brown/GSI rock-mass analysis.\n"
                "Stresses in MPa (compression positive), angles in degrees.",
                "gbmlab"};
@@ -44,6 +48,9 @@ int main(int argc, char** argv) {
   } catch (const gbmlab::app::Interrupted& e) {
     fmt::print(stderr, "gbmlab: {}\n", e.what());
     return 130;
+  } catch (const gbmlab::InternalError& e) {
+    fmt::print(stderr, "gbmlab: internal error (a bug, please report it): {}\n", e.what());
+    return 4;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gbmlab: internal error: {}\n", e.what());
     return 4;

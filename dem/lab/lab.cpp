@@ -48,6 +48,27 @@ Box extent(const World& w) {
   return b;
 }
 
+// PFC's mechanical ratio: mean |net force| over free particles / mean |force| over loaded contacts.
+double unbalanced_ratio(const World& w) {
+  const auto& p = w.particles;
+  double net = 0, contact = 0;
+  std::size_t n_free = 0, n_loaded = 0;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    if (p.kind[q] == ParticleKind::free) net += std::hypot(p.fx[q] + p.applied_fx[q], p.fy[q] + p.applied_fy[q]), ++n_free;
+  for (const auto& o : w.contacts.out) {
+    const double f = std::hypot(o.fx, o.fy);
+    if (f > 0) contact += f, ++n_loaded;
+  }
+  if (n_free == 0 || n_loaded == 0 || contact == 0) return 0;
+  return (net / static_cast<double>(n_free)) / (contact / static_cast<double>(n_loaded));
+}
+
+// |a + b| / (|a| + |b|) of two loads that balance in equilibrium.
+double imbalance(double a, double b) {
+  const double s = std::abs(a) + std::abs(b);
+  return s > 0 ? std::abs(a + b) / s : 0;
+}
+
 // Width of the specimen in its middle third (free sides: the lateral strain gauge).
 double mid_width(const World& w, double y_mid, double half_band) {
   const auto& p = w.particles;
@@ -163,7 +184,69 @@ void isotropic_stage(World& w, const Rig& g, const LabDef& def, Monitor& mon, La
   set_wall_velocity(w, g.top, 0, 0);
 }
 
-// Stage 3: platens (or grips) at the platen velocity after a ramp, lateral servo, a record every
+// The platen speed through the loading stage: a ramp, then fixed or adaptive (LabDef). Adaptive
+// decisions are taken at records, from what the records show; between records the speed moves
+// linearly to the next decision, so the specimen sees no jump.
+class PlatenSpeed {
+public:
+  explicit PlatenSpeed(const LabDef& def)
+      : def_(def), first_(def.loading == Loading::adaptive ? def.fast_factor * def.platen_velocity : def.platen_velocity),
+        from_(first_), to_(first_) {}
+
+  // Speed in step k of the loading (k from 0) [m/s].
+  double at(std::int64_t k) const {
+    if (k + 1 < def_.ramp_steps || def_.loading == Loading::fixed)
+      return first_ * std::min(1.0, static_cast<double>(k + 1) / def_.ramp_steps);
+    const double f = std::min(1.0, static_cast<double>(k - decided_) / def_.record_every);
+    return from_ + f * (to_ - from_);
+  }
+
+  // A record at step k: strain, strength, the peak so far and whether it is confirmed.
+  void observe(std::int64_t k, double strain, double strength, double peak, bool peak_confirmed) {
+    if (def_.loading == Loading::fixed || k + 1 < def_.ramp_steps) return;
+    history_.emplace_back(strain, strength);
+    if (history_.size() > static_cast<std::size_t>(def_.tangent_records)) history_.erase(history_.begin());
+    const double v_slow = def_.platen_velocity, v_fast = def_.fast_factor * def_.platen_velocity;
+    double target = to_;
+    if (peak_confirmed && strength < def_.post_peak_fast * peak) {
+      target = v_fast;
+    } else if (peak_confirmed) {
+      target = v_slow;  // back near the peak: slow, as before it
+    } else if (history_.size() == static_cast<std::size_t>(def_.tangent_records)) {
+      // Before the peak the speed only falls: damage does not heal, and a noisy tangent must not
+      // send the platens fast again just below the peak.
+      const double E_t = tangent();
+      E_max_ = std::max(E_max_, E_t);
+      const double x = E_max_ > 0 ? (E_t / E_max_ - def_.tangent_slow) / (def_.tangent_fast - def_.tangent_slow) : 1.0;
+      pre_peak_ = std::min(pre_peak_, v_slow + (v_fast - v_slow) * std::clamp(x, 0.0, 1.0));
+      target = pre_peak_;
+    }
+    from_ = at(k);
+    to_ = std::clamp(target, from_ * (1 - 2 * def_.speed_change), from_ * (1 + def_.speed_change));
+    to_ = std::clamp(to_, v_slow, v_fast);
+    decided_ = k;
+  }
+
+private:
+  // Least-squares slope of strength against strain over the kept records [Pa].
+  double tangent() const {
+    double sx = 0, sy = 0;
+    for (const auto& [x, y] : history_) sx += x, sy += y;
+    const double n = static_cast<double>(history_.size()), mx = sx / n, my = sy / n;
+    double sxx = 0, sxy = 0;
+    for (const auto& [x, y] : history_) sxx += (x - mx) * (x - mx), sxy += (x - mx) * (y - my);
+    return sxx > 0 ? sxy / sxx : 0;
+  }
+
+  const LabDef& def_;
+  double first_, from_, to_;
+  std::int64_t decided_ = 0;
+  double E_max_ = 0;
+  double pre_peak_ = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> history_;
+};
+
+// Stage 3: platens (or grips) at the platen speed after a ramp, lateral servo, a record every
 // record_every steps, until the post-peak stop, the strain limit or an interruption.
 void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t events0, LabResult& r) {
   const double stop_fraction =
@@ -174,9 +257,11 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
   const double W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
   const double L_grip = g.H0 * (1 - 2 * def.grip_fraction);
   double pulled = 0;  // grip separation added [m]
+  double v = 0;       // platen velocity this step [m/s]
   double peak = 0, sigma3_sum = 0;
   std::size_t sigma3_n = 0;
-  bool past_peak = false;
+  bool past_peak = false, peak_after_ramp = false;
+  PlatenSpeed speed(def);
 
   auto record = [&] {
     LabRecord rec;
@@ -188,6 +273,7 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       for (auto q : g.grip_high) f_high += w.particles.fy[q];
       for (auto q : g.grip_low) f_low += w.particles.fy[q];
       rec.axial_stress = 0.5 * (f_high - f_low) / (g.W0 * g.t);  // grips pulled apart: negative (tension)
+      rec.platen_imbalance = imbalance(f_high, f_low);
       rec.axial_strain = -pulled / L_grip;
       width = mid_width(w, g.y_mid, g.band);
     } else {
@@ -195,6 +281,7 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       rec.axial_stress =
           0.5 * (w.walls.fy[g.top] - w.walls.fy[g.bottom]) / ((def.test == LabTest::biaxial ? width : g.W0) * g.t);
       rec.axial_strain = (H_ref - g.platen_gap(w)) / H_ref;
+      rec.platen_imbalance = imbalance(w.walls.fy[g.top], w.walls.fy[g.bottom]);
       if (def.test == LabTest::biaxial)
         rec.lateral_stress =
             0.5 * (wall_normal_force(w, g.lateral[0]) + wall_normal_force(w, g.lateral[1])) / (g.platen_gap(w) * g.t);
@@ -202,13 +289,15 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
     rec.lateral_strain = -(width - W_ref) / W_ref;
     rec.volumetric_strain = rec.axial_strain + rec.lateral_strain;
     rec.cracks = classify(std::span<const BreakEvent>(w.events).subspan(events0));
+    rec.unbalanced_ratio = unbalanced_ratio(w);
+    rec.platen_velocity = v;
     return rec;
   };
 
   r.records.push_back(record());
   while (true) {
     const auto k = w.step - load0;
-    const double v = def.platen_velocity * std::min(1.0, static_cast<double>(k + 1) / def.ramp_steps);
+    v = speed.at(k);
     if (def.test == LabTest::tension) {
       for (auto q : g.grip_high) prescribe_velocity(w, q, 0, v);
       for (auto q : g.grip_low) prescribe_velocity(w, q, 0, -v);
@@ -236,9 +325,11 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       r.peak_strain = rec.axial_strain;
       r.cracks_at_peak = rec.cracks;
       past_peak = false;
-    } else if (peak > 0 && strength < def.post_peak_drop * peak) {
-      past_peak = true;
+      peak_after_ramp = k + 1 >= def.ramp_steps;
+    } else if (peak > 0 && strength < def.post_peak_drop * peak && peak_after_ramp && r.cracks_at_peak.total() > 0) {
+      past_peak = true;  // a real peak: not a start-up fluctuation
     }
+    speed.observe(k, std::abs(rec.axial_strain), strength, peak, past_peak);
     if (mon.due()) {
       const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);
@@ -260,6 +351,7 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
     }
   }
   r.peak_stress = peak;
+  r.peak_confirmed = past_peak;
   if (sigma3_n) r.sigma3_mean = sigma3_sum / static_cast<double>(sigma3_n);
   r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(events0), w.events.end());
   for (auto& e : r.events) e.step -= load0;

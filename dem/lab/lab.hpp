@@ -22,6 +22,10 @@
 namespace gbmlab::dem {
 
 enum class LabTest { tension, ucs, biaxial };
+// fixed: the platens move at platen_velocity throughout. adaptive: fast while the specimen is
+// linear, slowing to platen_velocity as its tangent modulus falls toward the peak (where the
+// result depends on the rate), fast again once the peak is confirmed (see LabDef).
+enum class Loading { fixed, adaptive };
 const char* lab_test_name(LabTest t);
 
 // A virtual test and its settings. Every number the test uses is here, with its unit; the
@@ -30,10 +34,24 @@ struct LabDef {
   LabTest test = LabTest::ucs;
   double sigma3 = 0;                  // biaxial confinement [Pa]
   // loading
-  double platen_velocity = 0.025;     // each platen or grip [m/s]; halving it changes the marble UCS by < 1 %
-  int ramp_steps = 2000;              // steps to reach the platen velocity
+  Loading loading = Loading::fixed;
+  double platen_velocity = 0.025;     // each platen or grip [m/s]; halving it changes the marble UCS by < 1 %;
+                                      // adaptive: the speed near the peak
+  int ramp_steps = 2000;              // steps to reach the first speed
+  // adaptive loading: the speed follows the tangent modulus E_t (least squares over the last
+  // tangent_records records) against the stiffest seen, E_max: fast_factor x platen_velocity at
+  // E_t >= tangent_fast E_max, platen_velocity at E_t <= tangent_slow E_max, linear between; past
+  // a confirmed peak and below post_peak_fast x peak, fast again (the post-peak curve is not a
+  // measured result; the crack counts at the peak are). It changes by at most speed_change (up)
+  // or twice that (down) per record, linearly within a record.
+  double fast_factor = 4;             // [-]
+  double tangent_fast = 0.8, tangent_slow = 0.4;  // [-]
+  int tangent_records = 5;
+  double post_peak_fast = 0.95;       // [-]
+  double speed_change = 0.25;         // [-]
   double strain_limit = 0.02;         // |axial strain| at which the test ends regardless [-]
-  // stop rule: past the peak (a record below post_peak_drop x peak), stop below stop_fraction x peak
+  // stop rule: past a confirmed peak (a record below post_peak_drop x peak; the peak after the ramp
+  // and with cracks: a start-up fluctuation is not a peak), stop below stop_fraction x peak
   std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
   double post_peak_drop = 0.98;       // [-]
   int record_every = 200;             // steps between records
@@ -72,6 +90,10 @@ struct LabRecord {
   double axial_stress = 0;       // [Pa] sigma1 (biaxial: the platen stress, sigma3 included)
   double lateral_stress = 0;     // [Pa] sigma3 measured (biaxial), 0 otherwise
   CrackCounts cracks;
+  // quasi-static checks: how far the specimen is from equilibrium at this record
+  double platen_imbalance = 0;   // [-] |F_top - F_bottom| / (|F_top| + |F_bottom|) of the axial loads (grips: their forces)
+  double unbalanced_ratio = 0;   // [-] mean |net force| on free particles / mean |contact force| (PFC's mechanical ratio)
+  double platen_velocity = 0;    // [m/s] each platen or grip, this record
 };
 
 struct LabProgress {
@@ -90,6 +112,7 @@ struct LabResult {
   double E = 0, nu = 0;              // secant at 50 % of the peak (biaxial: of the deviator) [Pa], [-]
   double crack_initiation_stress = 0;  // [Pa] axial stress when cracks first pass 1 % of those at peak
   CrackCounts cracks, cracks_at_peak;
+  bool peak_confirmed = false;       // the strength fell past post_peak_drop of a peak after the ramp, with cracks
   double sigma3_mean = 0, sigma3_worst_error = 0;  // biaxial: measured confinement while loading [Pa], [-]
   std::int64_t steps = 0;
   double dt = 0, wall_seconds = 0;

@@ -25,14 +25,16 @@ nlohmann::json crack_json(const CrackCounts& c) {
 std::string stress_strain_csv(const LabResult& r) {
   std::string out = csv_line({"step", "time_s", "axial_strain", "lateral_strain", "volumetric_strain",
                               "axial_stress_MPa", "lateral_stress_MPa", "deviator_MPa", "cracks", "inter_tensile",
-                              "inter_shear", "intra_tensile", "intra_shear"});
+                              "inter_shear", "intra_tensile", "intra_shear", "platen_imbalance", "unbalanced_ratio",
+                              "platen_velocity_m_s"});
   for (const auto& x : r.records)
     out += csv_line({std::to_string(x.step), csv_number(x.time), csv_number(x.axial_strain), csv_number(x.lateral_strain),
                      csv_number(x.volumetric_strain), csv_number(to_MPa(x.axial_stress)),
                      csv_number(to_MPa(x.lateral_stress)), csv_number(to_MPa(x.axial_stress - x.lateral_stress)),
                      std::to_string(x.cracks.total()), std::to_string(x.cracks.inter_tensile),
                      std::to_string(x.cracks.inter_shear), std::to_string(x.cracks.intra_tensile),
-                     std::to_string(x.cracks.intra_shear)});
+                     std::to_string(x.cracks.intra_shear), csv_number(x.platen_imbalance),
+                     csv_number(x.unbalanced_ratio), csv_number(x.platen_velocity)});
   return out;
 }
 
@@ -44,7 +46,8 @@ std::string cracks_csv(const LabResult& r) {
   return out;
 }
 
-nlohmann::json lab_summary(const LabResult& r, const SpecimenCounts& c, const std::string& material) {
+nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::string& material) {
+  const auto c = counts(s);
   const bool tension = r.def.test == LabTest::tension, biaxial = r.def.test == LabTest::biaxial;
   const double sigma3 = biaxial ? r.def.sigma3 : 0;
   return {{"test", lab_test_name(r.def.test)},
@@ -64,11 +67,17 @@ nlohmann::json lab_summary(const LabResult& r, const SpecimenCounts& c, const st
           {"sigma3_measured_MPa", biaxial ? nlohmann::json(to_MPa(r.sigma3_mean)) : nlohmann::json(nullptr)},
           {"sigma3_worst_error", biaxial ? nlohmann::json(r.sigma3_worst_error) : nlohmann::json(nullptr)},
           {"platen_velocity_m_s", r.def.platen_velocity},
+          {"loading", r.def.loading == Loading::adaptive ? "adaptive" : "fixed"},
+          {"fast_factor", r.def.loading == Loading::adaptive ? nlohmann::json(r.def.fast_factor) : nlohmann::json()},
+          {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
           {"interrupted", r.interrupted},
           {"steps", r.steps},
           {"dt_s", r.dt},
           {"wall_time_s", r.wall_seconds},
+          {"specimen_width_m", s.def.width},
+          {"specimen_height_m", s.def.height},
+          {"seed", s.def.seed},
           {"particles", c.particles},
           {"grains", c.grains},
           {"parallel_bonds", c.parallel_bonds},

@@ -15,7 +15,8 @@ namespace gbmlab::dem {
 
 std::string stress_strain_csv(const LabResult& r);
 std::string cracks_csv(const LabResult& r);
-nlohmann::json lab_summary(const LabResult& r, const SpecimenCounts& c, const std::string& material);
+// The test's summary, naming its specimen (size, seed, counts) and material.
+nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::string& material);
 // Reads a summary.json a test wrote; InputError naming the file when it is missing or not JSON.
 nlohmann::json load_lab_summary(const std::filesystem::path& file);
 nlohmann::json specimen_summary(const Specimen& s);

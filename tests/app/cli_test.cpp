@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -190,4 +192,36 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto as_json = nlohmann::json::parse(gbmlab(suite + " --force --json", false).out);
   CHECK(as_json["rows"].size() == 4);
   CHECK(as_json["rows"][0]["test"] == "tension");
+}
+
+TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.csv; a failed member is reported, the rest finish") {
+  const auto dir = scratch("cli_ensemble");
+  const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+                            "--sigma3-MPa 0,4 --tension --seeds 2 --no-plot --out ";
+  auto table = [](const std::filesystem::path& f) {  // the rows, without the comment lines
+    std::ifstream in(f);
+    std::string rows;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("#", 0) != 0) rows += line + "\n";
+    return rows;
+  };
+  REQUIRE(gbmlab(suite + (dir / "serial").string() + " --jobs 1").code == 0);
+  REQUIRE(gbmlab(suite + (dir / "two").string() + " --jobs 2").code == 0);
+  CHECK(table(dir / "two" / "triaxial.csv") == table(dir / "serial" / "triaxial.csv"));
+  // Open MPI refuses root unless told; CI runs as root.
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " GBMLAB_BINARY_DIR "/gbmlab ";
+  const std::string cmd = mpirun + suite + (dir / "mpi").string() + " > " + (dir / "mpi.log").string() + " 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(table(dir / "mpi" / "triaxial.csv") == table(dir / "serial" / "triaxial.csv"));
+  std::ifstream log(dir / "mpi.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  CHECK(text.find("on rank 1") != std::string::npos);  // both ranks worked
+  // A confinement no specimen survives blows up; the other test still finishes, the table is not written.
+  const auto failed = gbmlab("dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+                             "--sigma3-MPa 0,200000 --seeds 1 --no-plot --out " + (dir / "failing").string());
+  CHECK(failed.code == 3);
+  CHECK(failed.out.find("1 of the suite's runs failed") != std::string::npos);
+  CHECK(failed.out.find("seed1/biaxial_200000MPa: biaxial test") != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "failing" / "seed1" / "ucs" / "summary.json"));
+  CHECK_FALSE(std::filesystem::exists(dir / "failing" / "triaxial.csv"));
 }

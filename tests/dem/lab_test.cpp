@@ -219,3 +219,47 @@ TEST_CASE("materials: with roughness every grain boundary is a rough joint with 
   CHECK(q.sigma_T == 2e7);
   CHECK(q.sigma_b == m.joint.sigma_b);
 }
+
+TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E within 1 %, in fewer steps") {
+  auto run = [](Loading loading) {
+    SpecimenDef d;
+    d.width = 4e-3, d.height = 10e-3, d.seed = 7;
+    auto w = build_world(make_specimen(intact(), d), intact());
+    LabDef L;
+    L.test = LabTest::ucs;
+    L.loading = loading;
+    L.platen_velocity = 0.0125;  // the rate study's reference; adaptive goes 4x faster while the specimen is linear
+    return run_lab_test(w, L);
+  };
+  const auto slow = run(Loading::fixed), adaptive = run(Loading::adaptive);
+  REQUIRE(slow.peak_confirmed);
+  REQUIRE(adaptive.peak_confirmed);
+  CHECK(adaptive.peak_stress == doctest::Approx(slow.peak_stress).epsilon(0.01));
+  CHECK(adaptive.E == doctest::Approx(slow.E).epsilon(0.01));
+  CHECK(static_cast<double>(adaptive.cracks_at_peak.total()) ==
+        doctest::Approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.05));
+  CHECK(adaptive.steps < slow.steps);
+  // The speed did change: fast first, the slow reference near the peak.
+  double fastest = 0, at_peak = 0;
+  for (const auto& rec : adaptive.records) {
+    fastest = std::max(fastest, rec.platen_velocity);
+    if (rec.axial_strain <= adaptive.peak_strain) at_peak = rec.platen_velocity;
+  }
+  CHECK(fastest == doctest::Approx(4 * 0.0125));
+  CHECK(at_peak == doctest::Approx(0.0125).epsilon(0.05));
+}
+
+TEST_CASE("lab: a start-up fluctuation is not a peak; the post-peak stop needs a real one") {
+  // A biaxial test at the slow reference rate once stopped after 3,413 steps on the start-up
+  // fluctuation of the deviator (0.1 MPa) and reported it as the strength.
+  auto w = build_world(small_specimen(), intact());
+  LabDef L;
+  L.test = LabTest::biaxial;
+  L.sigma3 = 10e6;
+  L.platen_velocity = 0.0125;
+  L.strain_limit = 0.004;
+  const auto r = run_lab_test(w, L);
+  CHECK(r.peak_stress > 50e6);  // far above any start-up noise
+  CHECK(r.cracks_at_peak.total() > 0);
+  if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
+}

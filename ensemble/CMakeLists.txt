@@ -1,0 +1,5 @@
+add_library(gbmlab_ensemble runner.cpp)
+add_library(gbmlab::ensemble ALIAS gbmlab_ensemble)
+target_include_directories(gbmlab_ensemble PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(gbmlab_ensemble PUBLIC cxx_std_20)
+target_link_libraries(gbmlab_ensemble PRIVATE MPI::MPI_CXX OpenMP::OpenMP_CXX fmt::fmt gbmlab::warnings)
