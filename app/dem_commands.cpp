@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/error.hpp"
@@ -49,7 +50,7 @@ void run_scene_command(const SceneOptions& o) {
              result.interrupted ? "interrupted after" : "ran", result.steps_done, result.wall_seconds, rate,
              w.events.size(), o.out);
   if (o.as_json)
-    print(nlohmann::json{{"scene", o.scene},
+    print(gbmlab::json_text(nlohmann::json{{"scene", o.scene},
                          {"out", o.out},
                          {"particles", w.particles.size()},
                          {"contacts", w.contacts.size()},
@@ -59,8 +60,7 @@ void run_scene_command(const SceneOptions& o) {
                          {"breaks", w.events.size()},
                          {"wall_time_s", result.wall_seconds},
                          {"particle_steps_per_s", rate},
-                         {"interrupted", result.interrupted}}
-              .dump(2));
+                         {"interrupted", result.interrupted}}));
   if (result.interrupted) throw Interrupted("interrupted; the outputs hold the state at the interruption");
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -101,7 +102,7 @@ void run_compare(const CompareOptions& o) {
   for (const auto& [name, src] : pictures) out.add(name, read_file(src));
   out.commit();
   if (with_plot) reports::render_dem_comparison_plot(out);
-  print(o.as_json ? reports::table3_json(rows).dump(2) : reports::table3_markdown(rows));
+  print(o.as_json ? gbmlab::json_text(reports::table3_json(rows)) : reports::table3_markdown(rows));
   fmt::print(stderr, "gbmlab dem: comparison written to {}/\n", o.out);
 }
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "ensemble/runner.hpp"
@@ -66,7 +67,7 @@ void add_specimen_files(OutputSet& out, const Specimen& s, const MaterialDef& m,
   out.add("particles.dat", particles_gnuplot_data(w));
   out.add("specimen.gp", specimen_picture_script(s));
   out.add("specimen.vtk", particles_vtk(w, s.grain));
-  out.add("summary.json", specimen_summary(s).dump(2) + "\n");
+  out.add("summary.json", gbmlab::json_text(specimen_summary(s)) + "\n");
   if (with_plot) out.reserve("specimen.png");
 }
 
@@ -84,7 +85,7 @@ void run_specimen(const SpecimenOptions& o) {
   out.commit();
   if (with_plot) reports::run_gnuplot(out.dir(), "specimen.gp", {"specimen.png"});
   const auto summary = specimen_summary(s);
-  print(o.as_json ? summary.dump(2)
+  print(o.as_json ? gbmlab::json_text(summary)
                   : fmt::format("specimen {:g} x {:g} mm, seed {}: {} particles in {} grains, {} parallel bonds, {} smooth "
                                 "joints, coordination {:.3g}, porosity {:.3g}, {} floaters",
                                 s.def.width * 1e3, s.def.height * 1e3, s.def.seed, summary["particles"].get<std::size_t>(),
@@ -97,7 +98,7 @@ void run_specimen(const SpecimenOptions& o) {
 // How a test loads and when it stops: the same for one test and for every test of a suite.
 struct LoadingOptions {
   std::string loading = "fixed";
-  double platen_velocity = 0.025, fast_factor = 4, strain_limit = 0.02;
+  double platen_velocity = 0.025, fast_factor = 8, strain_limit = 0.02;
   std::optional<double> stop_fraction;
 };
 
@@ -162,7 +163,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
   out.add("grains.dat", grains_gnuplot_data(s));
   out.add("cracks.dat", cracks_gnuplot_data(r, 2 * std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size())));
   out.add("cracks.gp", crack_picture_script(r, s));
-  out.add(r.interrupted ? "interrupted.json" : "summary.json", summary.dump(2) + "\n");  // last
+  out.add(r.interrupted ? "interrupted.json" : "summary.json", gbmlab::json_text(summary) + "\n");  // last
   if (with_plot) out.reserve("cracks.png");
   out.commit();
   if (!r.interrupted) fs::remove(dir / "interrupted.json");
@@ -199,7 +200,7 @@ void run_test(const TestOptions& o) {
   const auto s = specimen_for(o.specimen, m);
   InterruptScope interrupt;
   const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot, interrupt.flag());
-  print(o.specimen.as_json ? summary.dump(2) : test_text(summary));
+  print(o.specimen.as_json ? gbmlab::json_text(summary) : test_text(summary));
   say(fmt::format("test written to {}/", o.specimen.out));
 }
 
@@ -362,7 +363,7 @@ void run_suite(const SuiteOptions& o) {
   }
   table.add("triaxial.csv", csv);
   table.commit();
-  print(o.specimen.as_json ? nlohmann::json{{"triaxial_csv", (root / "triaxial.csv").string()}, {"material", m.file}, {"rows", rows}}.dump(2)
+  print(o.specimen.as_json ? gbmlab::json_text(nlohmann::json{{"triaxial_csv", (root / "triaxial.csv").string()}, {"material", m.file}, {"rows", rows}})
                            : csv);
   say(fmt::format("suite written to {}/triaxial.csv", root.string()));
 }

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "common/error.hpp"
 #include "common/output_files.hpp"
@@ -50,7 +51,7 @@ void run_diagnose(const DiagnoseOptions& o) {
     fmt::print(stderr, "gbmlab: diagnosis written to {}/ (diagnosis.md, diagnosis.json, disagreement.csv{})\n", o.out,
                with_plot ? ", diagnosis.png" : "");
   }
-  print(o.as_json ? reports::to_json(result).dump(2) : reports::diagnosis_markdown(result));
+  print(o.as_json ? gbmlab::json_text(reports::to_json(result)) : reports::diagnosis_markdown(result));
 }
 
 struct TrialsOptions {
@@ -84,7 +85,7 @@ void run_trials(const TrialsOptions& o) {
                       {"recovered", t.recovered}, {"value", reports::number_or_null(t.value)},
                       {"estimate", reports::number_or_null(t.estimate)}, {"std_err", reports::number_or_null(t.std_err)}});
   }
-  print(o.as_json ? nlohmann::json{{"model", o.model}, {"seeds", o.seeds}, {"alpha", o.alpha}, {"trials", trials}}.dump(2) : md);
+  print(o.as_json ? gbmlab::json_text(nlohmann::json{{"model", o.model}, {"seeds", o.seeds}, {"alpha", o.alpha}, {"trials", trials}}) : md);
   if (o.out.empty()) return;
   out.add("confusion.md", md);
   out.add("trials.csv", csv);

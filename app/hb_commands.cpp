@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/assert.hpp"
@@ -60,7 +61,7 @@ void run_params(const ParamsOptions& o) {
   const char* E_basis = o.E_i_GPa ? "Hoek & Diederichs 2006, generalized (from E_i)" : "Hoek & Diederichs 2006, simplified";
 
   if (o.as_json) {
-    print(json{{"inputs",
+    print(gbmlab::json_text(json{{"inputs",
                 {{"sigma_ci_MPa", o.gsi.sigma_ci_MPa}, {"m_i", def.m_i}, {"gsi", def.gsi}, {"D", def.D},
                  {"C_m", C_m_of(def)}, {"C_s", C_s_of(def)}, {"E_i_GPa", number_or_null(o.E_i_GPa)}}},
                {"m_b", hb.m_b},
@@ -74,8 +75,7 @@ void run_params(const ParamsOptions& o) {
                {"c_MPa", mc.c_MPa},
                {"phi_deg", mc.phi_deg},
                {"E_rm_GPa", E_rm},
-               {"E_rm_basis", E_basis}}
-              .dump(2));
+               {"E_rm_basis", E_basis}}));
     return;
   }
   print(fmt::format(
@@ -161,6 +161,13 @@ void run_fit(const FitOptions& o) {
   } else {
     GBMLAB_ASSERT(false, "--mode is checked by the parser");
   }
+  if (!fit.converged) throw NumericalFailure(fmt::format("{}: the fit did not converge: {}", o.file, fit.message));
+  // A fit whose data do not fix every parameter has no standard error: not a result to report.
+  for (std::size_t k = 0; k < fit.names.size(); ++k)
+    if (!std::isfinite(fit.std_err[k]))
+      throw NumericalFailure(fmt::format("{}: the data do not determine {} (no finite standard error: {}); give more "
+                                         "distinct confinements",
+                                         o.file, fit.names[k], fit.message));
   out["n"] = fit.n;
   out["rms_MPa"] = number_or_null(fit.rms);
   out["r2"] = number_or_null(fit.r2);
@@ -168,7 +175,7 @@ void run_fit(const FitOptions& o) {
   out["message"] = fit.message;
   out["true_triaxial_rows_excluded"] = data.true_triaxial_excluded;
   if (o.as_json) {
-    print(out.dump(2));
+    print(gbmlab::json_text(out));
   } else {
     print(fmt::format("Hoek-Brown fit ({}) to {}: n = {}, least squares on sigma1, loss {}\n{}"
                       "  rms          {:.4g} MPa\n  r2           {:.6g}\n  converged    {}{}",
@@ -178,7 +185,8 @@ void run_fit(const FitOptions& o) {
                                         data.true_triaxial_excluded)
                           : std::string()));
   }
-  if (!fit.converged) throw NumericalFailure(fmt::format("{}: the fit did not converge: {}", o.file, fit.message));
+
+
 }
 
 // ---------------------------------------------------------------- gsi back
@@ -195,15 +203,14 @@ void run_back(const BackOptions& o) {
   if (!back.converged)
     throw NumericalFailure(fmt::format("--ucs-MPa {}: {}", o.ucs_MPa, back.message));
   if (o.as_json) {
-    print(json{{"gsi", back.gsi},
+    print(gbmlab::json_text(json{{"gsi", back.gsi},
                {"m_b", back.hb.m_b},
                {"s", back.hb.s},
                {"a", back.hb.a},
                {"ucs_ratio", o.ucs_MPa / o.gsi.sigma_ci_MPa},
                {"C_m", C_m_of(def)},
                {"C_s", C_s_of(def)},
-               {"held", "m_b, s and a all follow GSI"}}
-              .dump(2));
+               {"held", "m_b, s and a all follow GSI"}}));
     return;
   }
   print(fmt::format("Equivalent GSI for a rock-mass UCS of {} MPa (ratio {:.4g} to sigma_ci = {} MPa):\n"

@@ -37,7 +37,8 @@ std::vector<CLI::Option*> add_gsi_options(CLI::App* c, GsiOptions& o, bool with_
 
 rockmass::GsiDef checked(const GsiOptions& o) {
   require_positive(o.sigma_ci_MPa, "--sigma-ci-MPa");
-  require_positive(o.m_i, "--mi");
+  if (o.sigma_ci_MPa > 1e5) throw_input_error("", 0, "--sigma-ci-MPa", "{} MPa is beyond any rock (limit 1e5 MPa)", o.sigma_ci_MPa);
+  require_range(o.m_i, 1e-3, 1e3, "--mi");
   require_range(o.gsi, 0, 100, "--gsi");
   require_range(o.D, 0, 1, "--D");
   if (o.C_m) require_positive(*o.C_m, "--Cm");

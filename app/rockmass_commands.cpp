@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/error.hpp"
@@ -61,7 +62,7 @@ void run_analysis(const AnalyzeOptions& o, bool write_report) {
     files.commit();
     if (with_plot) reports::render_degradation_plot(files);
   }
-  print(o.as_json ? reports::to_json(analysis).dump(2) : reports::summary_markdown(analysis));
+  print(o.as_json ? gbmlab::json_text(reports::to_json(analysis)) : reports::summary_markdown(analysis));
   if (write_report)
     fmt::print(stderr, "gbmlab: report written to {}/ (summary.md, figure12_points.csv, {}summary.json)\n", o.out,
                with_plot ? "figure12.png, " : "");

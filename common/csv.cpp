@@ -49,6 +49,7 @@ CsvTable CsvTable::read(const std::filesystem::path& path) {
 CsvTable CsvTable::parse(std::string_view text, std::string label) {
   CsvTable table;
   table.file_ = std::move(label);
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte-order mark is not part of the first column's name
   std::size_t line_no = 0, pos = 0;
   while (pos <= text.size()) {
     const auto eol = text.find('\n', pos);

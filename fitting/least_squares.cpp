@@ -167,6 +167,11 @@ FitResult least_squares(const LeastSquaresProblem& problem, const FitDef& def) {
   fit.rss = 0;
   for (double r : fit.residuals) fit.rss += r * r;
   fit.rms = std::sqrt(fit.rss / static_cast<double>(fit.n));
+  if (!std::isfinite(fit.rss) || !std::all_of(fit.values.begin(), fit.values.end(), [](double v) { return std::isfinite(v); })) {
+    fit.converged = false;
+    fit.message += "; the residuals or parameters are not finite at the solution";
+    return fit;
+  }
   if (problem.observed.size() == fit.n) {
     double mean = 0;
     for (double y : problem.observed) mean += y;

@@ -1,3 +1,4 @@
+#include "common/json_text.hpp"
 #include "reports/degradation_report.hpp"
 
 #include <algorithm>
@@ -279,7 +280,7 @@ void add_degradation_report(OutputSet& out, const DegradationAnalysis& a, bool w
   out.add("figure12_points.csv", points_csv(a));
   out.add("figure12_points.md", points_markdown(a));
   out.add("summary.md", summary_markdown(a));
-  out.add("summary.json", to_json(a).dump(2) + "\n");
+  out.add("summary.json", gbmlab::json_text(to_json(a)) + "\n");
   out.add("figure12_curves.csv", curves_csv(a));
   std::string intact = csv_line({"sigma3_MPa", "sigma1_MPa"});
   for (const auto& p : a.intact_points) intact += csv_line({csv_number(p.sigma3_MPa), csv_number(p.sigma1_MPa)});

@@ -1,3 +1,4 @@
+#include "common/json_text.hpp"
 #include "reports/diagnose_report.hpp"
 
 #include <algorithm>
@@ -181,7 +182,7 @@ std::vector<std::string> diagnosis_report_files(bool with_plot) {
 void add_diagnosis_report(OutputSet& out, const HbGsiDiagnosis& r, bool with_plot) {
   const auto& d = r.diagnosis;
   out.add("diagnosis.md", diagnosis_markdown(r));
-  out.add("diagnosis.json", to_json(r).dump(2) + "\n");
+  out.add("diagnosis.json", gbmlab::json_text(to_json(r)) + "\n");
   out.add("disagreement.csv", disagreement_csv(r));
   out.add("ranking.csv", ranking_csv(r));
 

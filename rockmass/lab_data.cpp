@@ -2,11 +2,15 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common/csv.hpp"
 #include "common/error.hpp"
 
 namespace gbmlab::rockmass {
 namespace {
+
+constexpr double kMaxStress_MPa = 1e5;
 
 LabData from_table(const CsvTable& table) {
   LabData data;
@@ -25,6 +29,9 @@ LabData from_table(const CsvTable& table) {
     p.line = row.line;
     p.sigma3_MPa = table.number(row, c3);
     p.sigma1_MPa = table.number(row, c1);
+    // No rock, intact or confined, reaches 100 GPa: such a number is a typo or a unit slip.
+    for (auto [value, column] : {std::pair{p.sigma3_MPa, c3}, std::pair{p.sigma1_MPa, c1}})
+      if (std::abs(value) > kMaxStress_MPa) table.fail(row, column, fmt::format("|{}| MPa is beyond any rock (limit {} MPa); a unit slip?", value, kMaxStress_MPa));
     if (c2 && table.number(row, *c2) != p.sigma3_MPa) {
       ++data.true_triaxial_excluded;
       continue;

@@ -217,13 +217,26 @@ Scene parse_scene(const std::string& text, const std::string& label) {
   Scene s;
   s.file = label;
   json root;
+  // A key given twice in one object is an error (nlohmann keeps the last one silently).
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  auto check_keys = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    else if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+      duplicate = parsed.get<std::string>();
+    return duplicate.empty();
+  };
   try {
-    root = json::parse(text);
+    root = json::parse(text, check_keys);
   } catch (const json::parse_error& e) {
     const auto upto = text.substr(0, std::min<std::size_t>(e.byte, text.size()));
     const auto line = static_cast<std::size_t>(std::count(upto.begin(), upto.end(), '\n')) + 1;
     throw_input_error(label, line, "", "invalid JSON: {}", e.what());
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    throw_input_error(label, 0, "", "invalid JSON: {}", e.what());
   }
+  if (!duplicate.empty()) throw_input_error(label, 0, duplicate, "given twice in one object");
   const Fields top(root, "", s.file,
                    {"thickness_m", "damping", "dt_s", "safety_factor", "skin_m", "density_scaling", "steps", "output_every",
                     "stiffness_convention", "new_contacts", "particles", "contacts", "walls"});

@@ -190,7 +190,8 @@ void isotropic_stage(World& w, const Rig& g, const LabDef& def, Monitor& mon, La
 class PlatenSpeed {
 public:
   explicit PlatenSpeed(const LabDef& def)
-      : def_(def), first_(def.loading == Loading::adaptive ? def.fast_factor * def.platen_velocity : def.platen_velocity),
+      : def_(def),
+        first_(def.loading == Loading::adaptive ? std::min(2.0, def.fast_factor) * def.platen_velocity : def.platen_velocity),
         from_(first_), to_(first_) {}
 
   // Speed in step k of the loading (k from 0) [m/s].
@@ -201,49 +202,26 @@ public:
     return from_ + f * (to_ - from_);
   }
 
-  // A record at step k: strain, strength, the peak so far and whether it is confirmed.
-  void observe(std::int64_t k, double strain, double strength, double peak, bool peak_confirmed) {
+  // A record at step k with its unbalanced-force ratio.
+  void observe(std::int64_t k, double unbalanced_ratio) {
     if (def_.loading == Loading::fixed || k + 1 < def_.ramp_steps) return;
-    history_.emplace_back(strain, strength);
-    if (history_.size() > static_cast<std::size_t>(def_.tangent_records)) history_.erase(history_.begin());
-    const double v_slow = def_.platen_velocity, v_fast = def_.fast_factor * def_.platen_velocity;
-    double target = to_;
-    if (peak_confirmed && strength < def_.post_peak_fast * peak) {
-      target = v_fast;
-    } else if (peak_confirmed) {
-      target = v_slow;  // back near the peak: slow, as before it
-    } else if (history_.size() == static_cast<std::size_t>(def_.tangent_records)) {
-      // Before the peak the speed only falls: damage does not heal, and a noisy tangent must not
-      // send the platens fast again just below the peak.
-      const double E_t = tangent();
-      E_max_ = std::max(E_max_, E_t);
-      const double x = E_max_ > 0 ? (E_t / E_max_ - def_.tangent_slow) / (def_.tangent_fast - def_.tangent_slow) : 1.0;
-      pre_peak_ = std::min(pre_peak_, v_slow + (v_fast - v_slow) * std::clamp(x, 0.0, 1.0));
-      target = pre_peak_;
-    }
+    ratios_.push_back(unbalanced_ratio);
+    if (ratios_.size() > static_cast<std::size_t>(def_.unbalanced_records)) ratios_.erase(ratios_.begin());
+    auto sorted = ratios_;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double R = sorted[sorted.size() / 2];
     from_ = at(k);
-    to_ = std::clamp(target, from_ * (1 - 2 * def_.speed_change), from_ * (1 + def_.speed_change));
-    to_ = std::clamp(to_, v_slow, v_fast);
+    const double scale = R > 0 ? std::sqrt(def_.unbalanced_target / R) : 1 + def_.speed_change;
+    to_ = from_ * std::clamp(scale, 1 - 2 * def_.speed_change, 1 + def_.speed_change);
+    to_ = std::clamp(to_, def_.platen_velocity, def_.fast_factor * def_.platen_velocity);
     decided_ = k;
   }
 
 private:
-  // Least-squares slope of strength against strain over the kept records [Pa].
-  double tangent() const {
-    double sx = 0, sy = 0;
-    for (const auto& [x, y] : history_) sx += x, sy += y;
-    const double n = static_cast<double>(history_.size()), mx = sx / n, my = sy / n;
-    double sxx = 0, sxy = 0;
-    for (const auto& [x, y] : history_) sxx += (x - mx) * (x - mx), sxy += (x - mx) * (y - my);
-    return sxx > 0 ? sxy / sxx : 0;
-  }
-
   const LabDef& def_;
   double first_, from_, to_;
   std::int64_t decided_ = 0;
-  double E_max_ = 0;
-  double pre_peak_ = std::numeric_limits<double>::infinity();
-  std::vector<std::pair<double, double>> history_;
+  std::vector<double> ratios_;
 };
 
 // Stage 3: platens (or grips) at the platen speed after a ramp, lateral servo, a record every
@@ -329,7 +307,7 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
     } else if (peak > 0 && strength < def.post_peak_drop * peak && peak_after_ramp && r.cracks_at_peak.total() > 0) {
       past_peak = true;  // a real peak: not a start-up fluctuation
     }
-    speed.observe(k, std::abs(rec.axial_strain), strength, peak, past_peak);
+    speed.observe(k, rec.unbalanced_ratio);
     if (mon.due()) {
       const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);

@@ -22,9 +22,9 @@
 namespace gbmlab::dem {
 
 enum class LabTest { tension, ucs, biaxial };
-// fixed: the platens move at platen_velocity throughout. adaptive: fast while the specimen is
-// linear, slowing to platen_velocity as its tangent modulus falls toward the peak (where the
-// result depends on the rate), fast again once the peak is confirmed (see LabDef).
+// fixed: the platens move at platen_velocity throughout. adaptive: as fast as the specimen stays
+// quasi-static by a measured criterion (PFC's unbalanced-force ratio), between platen_velocity
+// and fast_factor times it (see LabDef).
 enum class Loading { fixed, adaptive };
 const char* lab_test_name(LabTest t);
 
@@ -38,16 +38,16 @@ struct LabDef {
   double platen_velocity = 0.025;     // each platen or grip [m/s]; halving it changes the marble UCS by < 1 %;
                                       // adaptive: the speed near the peak
   int ramp_steps = 2000;              // steps to reach the first speed
-  // adaptive loading: the speed follows the tangent modulus E_t (least squares over the last
-  // tangent_records records) against the stiffest seen, E_max: fast_factor x platen_velocity at
-  // E_t >= tangent_fast E_max, platen_velocity at E_t <= tangent_slow E_max, linear between; past
-  // a confirmed peak and below post_peak_fast x peak, fast again (the post-peak curve is not a
-  // measured result; the crack counts at the peak are). It changes by at most speed_change (up)
-  // or twice that (down) per record, linearly within a record.
-  double fast_factor = 4;             // [-]
-  double tangent_fast = 0.8, tangent_slow = 0.4;  // [-]
-  int tangent_records = 5;
-  double post_peak_fast = 0.95;       // [-]
+  // adaptive loading: at each record the speed is scaled by sqrt(unbalanced_target / R), R the
+  // median unbalanced-force ratio of the last unbalanced_records records (a median: a single
+  // crack burst does not slow the test; sustained inertia does), by at most speed_change up or
+  // twice that down per record, linearly within a record, and kept between platen_velocity and
+  // fast_factor x platen_velocity. The ratio rises with the rate (the 10 x 25 mm intact marble:
+  // 2e-4 at 0.0125 m/s, 2e-3 at 0.05) and in brittle failure; granulated specimens stay near
+  // 1e-4 even at 0.1 m/s, so they load fast.
+  double fast_factor = 8;             // [-]
+  double unbalanced_target = 5e-4;    // [-]
+  int unbalanced_records = 5;
   double speed_change = 0.25;         // [-]
   double strain_limit = 0.02;         // |axial strain| at which the test ends regardless [-]
   // stop rule: past a confirmed peak (a record below post_peak_drop x peak; the peak after the ramp

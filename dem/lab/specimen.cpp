@@ -1,3 +1,4 @@
+#include "common/json_text.hpp"
 #include "dem/lab/specimen.hpp"
 
 #include <algorithm>
@@ -127,7 +128,7 @@ std::vector<std::pair<std::string, std::string>> specimen_files(const Specimen& 
       polygons += csv_line({std::to_string(g), std::to_string(v), csv_number(s.grains.polygons[g][v].first),
                             csv_number(s.grains.polygons[g][v].second)});
   }
-  return {{"specimen.json", meta.dump(2) + "\n"}, {"particles.csv", particles}, {"bonds.csv", bonds},
+  return {{"specimen.json", gbmlab::json_text(meta) + "\n"}, {"particles.csv", particles}, {"bonds.csv", bonds},
           {"grains.csv", grains}, {"grain_polygons.csv", polygons}};
 }
 
