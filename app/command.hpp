@@ -8,15 +8,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/error.hpp"
+
 namespace gbmlab::app {
 
 struct NumericalFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 // Ctrl-C during a run: outputs are consistent, exit 130.
-struct Interrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using gbmlab::Interrupted;
 
 void add_hb_commands(CLI::App& app);        // hb params, hb fit, gsi back
 void add_rockmass_commands(CLI::App& app);  // rockmass analyze, report

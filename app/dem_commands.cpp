@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/error.hpp"
+#include "common/json_text.hpp"
 #include "dem/engine/scene.hpp"
 #include "dem/engine/step.hpp"
 

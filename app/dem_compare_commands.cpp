@@ -6,10 +6,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
+#include "common/json_text.hpp"
 #include "dem/lab/lab_output.hpp"
 #include "reports/dem_table3.hpp"
 #include "reports/gnuplot.hpp"

@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "common/json_text.hpp"
 #include "ensemble/runner.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
@@ -51,11 +51,12 @@ std::pair<double, double> parse_size(const std::string& text, const MaterialDef&
 void say(const std::string& s) { fmt::print(stderr, "gbmlab dem: {}\n", s); }
 
 // The specimen of a run: loaded from a folder, or made from the material.
-Specimen specimen_for(const SpecimenOptions& o, const MaterialDef& m) {
+Specimen specimen_for(const SpecimenOptions& o, const MaterialDef& m, const std::atomic<bool>* stop) {
   if (!o.specimen_dir.empty()) return load_specimen(o.specimen_dir);
   SpecimenDef def;
   std::tie(def.width, def.height) = parse_size(o.size_mm, m);
   def.seed = o.seed;
+  def.stop = stop;
   say(fmt::format("making a {:g} x {:g} mm specimen, seed {}", def.width * 1e3, def.height * 1e3, def.seed));
   return make_specimen(m, def, say);
 }
@@ -79,7 +80,8 @@ void run_specimen(const SpecimenOptions& o) {
   OutputSet pre(o.out, o.force);
   for (const char* f : {"specimen.json", "particles.csv", "bonds.csv", "summary.json"}) pre.reserve(f);
   pre.check_writable();
-  const auto s = specimen_for(o, m);
+  InterruptScope interrupt;
+  const auto s = specimen_for(o, m, interrupt.flag());
   OutputSet out(o.out, o.force);
   add_specimen_files(out, s, m, with_plot);
   out.commit();
@@ -197,8 +199,8 @@ void run_test(const TestOptions& o) {
   OutputSet pre(o.specimen.out, o.specimen.force);
   for (const auto& f : test_files(with_plot)) pre.reserve(f);
   pre.check_writable();
-  const auto s = specimen_for(o.specimen, m);
   InterruptScope interrupt;
+  const auto s = specimen_for(o.specimen, m, interrupt.flag());
   const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot, interrupt.flag());
   print(o.specimen.as_json ? gbmlab::json_text(summary) : test_text(summary));
   say(fmt::format("test written to {}/", o.specimen.out));
@@ -297,7 +299,7 @@ void run_suite(const SuiteOptions& o) {
     specimen_jobs.push_back({fmt::format("seed{}/specimen", seed), [&, seed] {
                                SpecimenOptions so = o.specimen;
                                so.seed = seed;
-                               const auto s = specimen_for(so, m);
+                               const auto s = specimen_for(so, m, interrupt.flag());
                                OutputSet files(root / fmt::format("seed{}", seed) / "specimen", true);
                                add_specimen_files(files, s, m, false);
                                files.commit();
@@ -382,11 +384,11 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
 }
 
-void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required) {
+void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required, bool with_seed = true) {
   c->add_option("--material", o.material, "material TOML (data/dem/marble_intact.toml, ...)")->required()->check(CLI::ExistingFile);
   c->add_option("--set", o.set, "override a material key, TABLE.KEY=VALUE in TOML (repeatable), e.g. --set 'grains.split=\"area\"'");
   c->add_option("--size-mm", o.size_mm, "specimen WIDTHxHEIGHT in mm (default: the material's, 20x50)");
-  c->add_option("--seed", o.seed, "genesis seed")->capture_default_str();
+  if (with_seed) c->add_option("--seed", o.seed, "genesis seed")->capture_default_str();
   add_threads_option(c, o.threads);
   auto* out = c->add_option("--out", o.out, "output folder");
   if (with_out_required) out->required();
@@ -417,7 +419,7 @@ void add_dem_lab_commands(CLI::App& dem) {
 
   auto su = std::make_shared<SuiteOptions>();
   auto* u = dem.add_subcommand("suite", "A set of tests over confinements and seeds -> triaxial.csv (lab format)");
-  add_specimen_options(u, su->specimen, true);
+  add_specimen_options(u, su->specimen, true, false);  // a suite's specimens are seeds 1..--seeds
   u->add_option("--sigma3-MPa", su->sigma3_MPa, "confinements; 0 is a UCS test")->delimiter(',')->capture_default_str();
   u->add_flag("--tension", su->tension, "add a direct tension test");
   u->add_option("--seeds", su->seeds, "specimens (seeds 1..N)")->capture_default_str();

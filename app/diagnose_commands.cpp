@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "common/error.hpp"
+#include "common/json_text.hpp"
 #include "common/output_files.hpp"
 #include "reports/diagnose_report.hpp"
 #include "reports/gnuplot.hpp"

@@ -6,11 +6,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/assert.hpp"
 #include "common/error.hpp"
+#include "common/json_text.hpp"
 #include "reports/json.hpp"
 #include "rockmass/back_analysis.hpp"
 #include "rockmass/envelope_fits.hpp"

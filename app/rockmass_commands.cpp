@@ -5,10 +5,10 @@
 
 #include <fmt/format.h>
 
-#include "common/json_text.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "common/error.hpp"
+#include "common/json_text.hpp"
 #include "common/output_files.hpp"
 #include "reports/degradation_report.hpp"
 #include "reports/gnuplot.hpp"

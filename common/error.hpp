@@ -38,6 +38,12 @@ template <typename... Args>
                     fmt::format(why, std::forward<Args>(args)...));
 }
 
+// A run stopped by the user (Ctrl-C): what was written is consistent; the CLI exits 130.
+class Interrupted : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 // Checks for command-line or config parameters: a clear message instead of a silent NaN later.
 void require_finite(double value, const std::string& field);
 void require_range(double value, double lo, double hi, const std::string& field);

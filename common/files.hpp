@@ -1,11 +1,17 @@
 #pragma once
-// Whole-file reads for the readers of every input format (CSV, TOML, JSON).
+// Whole-file reads for the readers of every input format (CSV, TOML, JSON), and what the machine
+// has room for.
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace gbmlab {
 
-// The file's bytes; InputError "cannot open file" naming the path when it cannot be read.
+// Memory the system can give without swapping (MemAvailable), when it can be read.
+std::optional<std::size_t> available_memory_bytes();
+
+// The file's bytes; InputError naming the path when it cannot be read or is a directory.
 std::string read_file(const std::filesystem::path& path);
 
 }  // namespace gbmlab

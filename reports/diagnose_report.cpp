@@ -1,4 +1,3 @@
-#include "common/json_text.hpp"
 #include "reports/diagnose_report.hpp"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/csv.hpp"
+#include "common/json_text.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/json.hpp"
 

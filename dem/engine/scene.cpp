@@ -254,6 +254,11 @@ Scene parse_scene(const std::string& text, const std::string& label) {
   if (s.steps < 0) top.fail("steps", "must not be negative");
   s.output_every = top.has("output_every") ? top.integer("output_every") : std::max<std::int64_t>(1, s.steps / 100);
   if (s.output_every < 1) top.fail("output_every", "must be at least 1");
+  // history.csv grows by a row per output step: refuse what no disk should take.
+  const double rows = static_cast<double>(s.steps) / static_cast<double>(s.output_every);
+  if (rows > 2e7)
+    top.fail("output_every", fmt::format("{} steps every {} would write {:.3g} history rows (about {:.3g} GB); write less often",
+                                         s.steps, s.output_every, rows, rows * 150e-9));
   if (top.has("new_contacts")) d.new_contacts = linear_def(Fields(root.at("new_contacts"), "new_contacts", s.file, kLinearKeys), false);
 
   const auto& particles = top.array("particles");
@@ -383,6 +388,7 @@ SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force
   const auto start = clock::now();
   auto last_report = start;
   std::size_t events_written = 0;
+  std::int64_t history_written = w.step;
   SceneResult result;
   const std::int64_t first = w.step, last = first + scene.steps;
   while (w.step < last) {
@@ -394,7 +400,7 @@ SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force
     const bool output = (w.step - first) % scene.output_every == 0 || w.step == last;
     if (output || w.events.size() != events_written) {
       for (; events_written < w.events.size(); ++events_written) events << event_line(w.events[events_written]);
-      if (output) history << history_line(w);
+      if (output) history << history_line(w), history_written = w.step;
       history.flush();
       events.flush();
     }
@@ -404,7 +410,7 @@ SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force
                 std::chrono::duration<double>(last_report - start).count()});
     }
   }
-  if (result.interrupted) history << history_line(w);
+  if (result.interrupted && history_written != w.step) history << history_line(w);
   history.flush();
   result.steps_done = w.step - first;
   result.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();

@@ -212,6 +212,8 @@ void update_timestep(World& w) {
   }
   if (!w.def.dt) {
     w.dt = w.def.safety_factor * w.dt_critical;
+    if (!(w.dt > 0) || !std::isfinite(w.dt))
+      throw_input_error("", 0, "dt_s", "the critical timestep of particle {} is {} s: the run would not advance", who, w.dt_critical);
     return;
   }
   w.dt = *w.def.dt;

@@ -23,6 +23,8 @@ std::uint32_t add_particle(World& w, double x, double y, double radius, double d
   auto& p = w.particles;
   const double mass = density * std::numbers::pi * radius * radius * w.def.thickness;
   const double inertia = 0.5 * mass * radius * radius;
+  if (!(inertia > 0) || !std::isfinite(1.0 / inertia) || !std::isfinite(mass))
+    throw_input_error("", 0, "r", "a disk of radius {} m and density {} kg/m^3 has no representable mass or inertia", radius, density);
   for (auto* col : {&p.x, &p.y, &p.vx, &p.vy, &p.w, &p.fx, &p.fy, &p.m, &p.radius, &p.inv_mass, &p.inv_inertia,
                     &p.applied_fx, &p.applied_fy, &p.mass, &p.inertia, &p.prescribed_vx, &p.prescribed_vy, &p.prescribed_w})
     col->push_back(0.0);

@@ -87,14 +87,18 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
   add_wall(w, W + m, H, -m, H, 0, 0, kw, 0, 0);  // top, inward -y
   add_wall(w, 0, H + m, 0, -m, 0, 0, kw, 0, 0);  // left, inward +x
   Packing out;
+  auto relax = [&](int steps) {
+    run(w, steps);
+    if (def.stop && def.stop->load()) throw Interrupted("interrupted during genesis; nothing was written");
+  };
 
   // Grow to full size in stages, relaxing after each.
   for (int s = 1; s <= def.growth_stages; ++s) {
     const double f = 0.5 + 0.5 * s / def.growth_stages;
     for (std::uint32_t q = 0; q < radii.size(); ++q) set_radius(w, q, f * radii[q]);
-    run(w, def.stage_steps);
+    relax(def.stage_steps);
   }
-  run(w, def.relax_steps);
+  relax(def.relax_steps);
   if (progress) progress(fmt::format("{} disks grown to size", radii.size()));
 
   // Isotropic stress: scale all radii together (the walls stay put) until the mean stress of the
@@ -116,7 +120,7 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
   auto install_stress = [&] {
     const int chunk = std::max(100, def.stage_steps / 2);
     for (int it = 0; it < 400; ++it) {
-      run(w, chunk);
+      relax(chunk);
       const double s = mean_stress();
       if (s > 0.9 * def.sigma0 && s < 1.1 * def.sigma0) return;
       const double f = s > def.sigma0 ? std::max(0.995, 1 + (def.sigma0 - s) / def.E_c)
@@ -151,9 +155,9 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
     if (static_cast<double>(floaters) <= def.floater_fraction * static_cast<double>(radii.size()) ||
         mean_stress() > def.floater_stress_cap * def.sigma0)
       break;
-    run(w, def.stage_steps);
+    relax(def.stage_steps);
   }
-  run(w, def.relax_steps);  // the floaters' growth adds a little stress; shrinking it away would free them again
+  relax(def.relax_steps);  // the floaters' growth adds a little stress; shrinking it away would free them again
   const auto counts = contact_counts(w);
   out.floaters = static_cast<std::size_t>(std::count_if(counts.begin(), counts.end(), [](int n) { return n < 3; }));
   if (progress) progress(fmt::format("mean stress {:.3g} Pa after floater elimination, {} floaters left", mean_stress(), out.floaters));

@@ -6,6 +6,7 @@
 // from above keeps the packing jammed), and floaters (fewer than three contacts) are grown in
 // small steps toward three neighbours while the stress stays below 50 sigma0; all quasi-static,
 // with density scaling. Seeded and deterministic (same seed and thread count, same packing).
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -27,6 +28,7 @@ struct PackingDef {
   double floater_fraction = 0.01;      // stop enlarging floaters below this share [-]
   double floater_stress_cap = 50;      // ... or once the mean stress passes this x sigma0 [-]
   std::uint64_t seed = 1;
+  const std::atomic<bool>* stop = nullptr;  // set: genesis ends with Interrupted at its next stage
 };
 
 struct Packing {

@@ -238,7 +238,7 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
   double v = 0;       // platen velocity this step [m/s]
   double peak = 0, sigma3_sum = 0;
   std::size_t sigma3_n = 0;
-  bool past_peak = false, peak_after_ramp = false;
+  bool past_peak = false;
   PlatenSpeed speed(def);
 
   auto record = [&] {
@@ -303,9 +303,8 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       r.peak_strain = rec.axial_strain;
       r.cracks_at_peak = rec.cracks;
       past_peak = false;
-      peak_after_ramp = k + 1 >= def.ramp_steps;
-    } else if (peak > 0 && strength < def.post_peak_drop * peak && peak_after_ramp && r.cracks_at_peak.total() > 0) {
-      past_peak = true;  // a real peak: not a start-up fluctuation
+    } else if (peak > 0 && strength < def.post_peak_drop * peak && r.cracks_at_peak.total() > 0) {
+      past_peak = true;  // a real peak, with cracks: not a start-up fluctuation of an intact specimen
     }
     speed.observe(k, rec.unbalanced_ratio);
     if (mon.due()) {

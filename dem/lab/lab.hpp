@@ -50,8 +50,8 @@ struct LabDef {
   int unbalanced_records = 5;
   double speed_change = 0.25;         // [-]
   double strain_limit = 0.02;         // |axial strain| at which the test ends regardless [-]
-  // stop rule: past a confirmed peak (a record below post_peak_drop x peak; the peak after the ramp
-  // and with cracks: a start-up fluctuation is not a peak), stop below stop_fraction x peak
+  // stop rule: past a confirmed peak (a record below post_peak_drop x peak, the peak with cracks:
+  // a start-up fluctuation is not a peak), stop below stop_fraction x peak
   std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
   double post_peak_drop = 0.98;       // [-]
   int record_every = 200;             // steps between records
@@ -112,7 +112,7 @@ struct LabResult {
   double E = 0, nu = 0;              // secant at 50 % of the peak (biaxial: of the deviator) [Pa], [-]
   double crack_initiation_stress = 0;  // [Pa] axial stress when cracks first pass 1 % of those at peak
   CrackCounts cracks, cracks_at_peak;
-  bool peak_confirmed = false;       // the strength fell past post_peak_drop of a peak after the ramp, with cracks
+  bool peak_confirmed = false;       // the strength fell past post_peak_drop of a peak with cracks
   double sigma3_mean = 0, sigma3_worst_error = 0;  // biaxial: measured confinement while loading [Pa], [-]
   std::int64_t steps = 0;
   double dt = 0, wall_seconds = 0;

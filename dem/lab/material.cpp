@@ -1,6 +1,7 @@
 #include "dem/lab/material.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -70,6 +71,26 @@ public:
   [[noreturn]] void fail(const std::string& key, std::size_t line_no, const std::string& why) const {
     throw_input_error(file_, line_no, name_ + "." + key, why);
   }
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const { fail(key, line((*t_)[key]), why); }
+  // A modulus or strength within what any rock model needs [Pa]; beyond is a unit slip.
+  double pascals(const std::string& key, double lo, double hi, std::optional<double> fallback = std::nullopt) const {
+    const double v = number(key, fallback);
+    if (!(v >= lo && v <= hi)) fail(key, fmt::format("must lie in [{:g}, {:g}] Pa, got {:g}", lo, hi, v));
+    return v;
+  }
+  // Runs an engine check (InputError naming an engine field) and names this table's key instead.
+  template <typename F>
+  void check(F&& f, const std::map<std::string, std::string>& keys) const {
+    try {
+      f();
+    } catch (const InputError& e) {
+      const auto k = keys.find(e.field());
+      const std::string key = k == keys.end() ? e.field() : k->second;
+      std::string why = e.what();
+      if (const auto at = why.find(e.field() + ": "); at != std::string::npos) why = why.substr(at + e.field().size() + 2);
+      fail(key, why);
+    }
+  }
 
 private:
   static std::size_t line(toml::node_view<const toml::node> n) { return n ? n.node()->source().begin.line : 0; }
@@ -137,7 +158,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   m.density = p.positive("density_kg_m3", 2700.0);
 
   const Table c(root, "contacts", label, {"E_c_Pa", "kratio", "mu", "stiffness_convention"});
-  m.contact.E_c = c.positive("E_c_Pa");
+  m.contact.E_c = c.pascals("E_c_Pa", 1e3, 1e13);
   m.contact.kratio = c.positive("kratio", 1.0);
   m.contact.mu = c.number("mu", 0.0);
   if (m.contact.mu < 0) c.fail("mu", 0, "must not be negative");
@@ -146,23 +167,27 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   m.convention = rule == "pfc4" ? StiffnessConvention::pfc4 : StiffnessConvention::pfc5;
 
   const Table b(root, "parallel_bond", label, {"E_bar_Pa", "kratio_bar", "lambda", "sigma_c_Pa", "c_Pa", "phi_deg", "beta"});
-  m.bond.E_bar = b.positive("E_bar_Pa");
+  m.bond.E_bar = b.pascals("E_bar_Pa", 1e3, 1e13);
   m.bond.kratio = b.positive("kratio_bar", 1.0);
   m.bond.lambda = b.positive("lambda", 1.0);
-  m.bond.sigma_c = b.positive("sigma_c_Pa");
-  m.bond.cohesion = b.positive("c_Pa");
+  m.bond.sigma_c = b.pascals("sigma_c_Pa", 1e-3, 1e11);
+  m.bond.cohesion = b.pascals("c_Pa", 1e-3, 1e11);
   m.bond.phi_deg = b.number("phi_deg", 0.0);
   m.bond.beta = b.number("beta", 1.0);
+  // The engine's own checks, now, with this file's keys (not after genesis).
+  b.check([&] { ParallelBond::validate({m.contact, m.bond}); },
+          {{"E_bar", "E_bar_Pa"}, {"kratio_bar", "kratio_bar"}, {"sigma_c", "sigma_c_Pa"}, {"c", "c_Pa"}});
 
   const Table j(root, "smooth_joint", label,
                 {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear", "roughness"});
   m.joint.stiffness_factor = j.positive("stiffness_factor");
-  m.joint.sigma_b = j.number("sigma_b_Pa");
-  m.joint.cohesion = j.number("c_b_Pa");
+  m.joint.sigma_b = j.pascals("sigma_b_Pa", 0, 1e11);
+  m.joint.cohesion = j.pascals("c_b_Pa", 0, 1e11);
   m.joint.phi_b_deg = j.number("phi_b_deg");
   m.joint.psi_deg = j.number("psi_deg", 0.0);
   if (m.joint.sigma_b < 0 || m.joint.cohesion < 0) j.fail("sigma_b_Pa", 0, "strengths must not be negative");
   if (!(m.joint.phi_b_deg >= 0 && m.joint.phi_b_deg < 90)) j.fail("phi_b_deg", 0, "must lie in [0, 90)");
+  j.check([&] { require_range(m.joint.psi_deg, 0, 89.999, "psi_deg"); }, {});
   const auto shear = j.text("bond_shear", "coulomb");
   if (shear != "coulomb" && shear != "constant") j.fail("bond_shear", 0, "must be \"coulomb\" or \"constant\"");
   m.joint.coulomb_bond = shear == "coulomb";

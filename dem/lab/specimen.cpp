@@ -1,4 +1,3 @@
-#include "common/json_text.hpp"
 #include "dem/lab/specimen.hpp"
 
 #include <algorithm>
@@ -11,19 +10,43 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/json_text.hpp"
 #include "dem/engine/broad_phase.hpp"
 #include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
 
+SpecimenEstimate estimate_specimen(const MaterialDef& m, const SpecimenDef& def) {
+  const double r0 = m.R_min, r1 = m.R_max();
+  const double mean_r2 = (r0 * r0 + r0 * r1 + r1 * r1) / 3;  // radii uniform in [R_min, R_max]
+  SpecimenEstimate e;
+  e.particles = (1 - def.porosity) * def.width * def.height / (std::numbers::pi * mean_r2);
+  e.bytes = 2048 * e.particles;
+  return e;
+}
+
 Specimen make_specimen(const MaterialDef& m, const SpecimenDef& def,
                        const std::function<void(const std::string&)>& progress) {
+  require_positive(def.width, "width_m");
+  require_positive(def.height, "height_m");
+  const auto cost = estimate_specimen(m, def);
+  if (const auto free = available_memory_bytes(); free && cost.bytes > 0.5 * static_cast<double>(*free))
+    throw_input_error("", 0, "--size-mm",
+                      "a {:g} x {:g} mm specimen of {} needs about {:.3g} particles and {:.3g} GB; this machine has {:.3g} GB free",
+                      def.width * 1e3, def.height * 1e3, m.file, cost.particles, cost.bytes / 1e9,
+                      static_cast<double>(*free) / 1e9);
+  if (cost.particles > 2e5 && progress)
+    progress(fmt::format("warning: about {:.3g} particles ({:.2g} GB): genesis and every test will take long "
+                         "(the paper's 20 x 50 mm specimen has 1e4)",
+                         cost.particles, cost.bytes / 1e9));
   Specimen s;
   s.def = def;
   s.material_file = m.file;
   PackingDef pack;
   pack.width = def.width, pack.height = def.height, pack.porosity = def.porosity, pack.sigma0 = def.sigma0;
   pack.E_c = m.contact.E_c, pack.kratio = m.contact.kratio, pack.convention = m.convention, pack.density = m.density;
+  pack.stop = def.stop;
 
   // Grain disks, then their Laguerre cells.
   std::vector<double> grain_radii, fractions = m.grain_fractions;
@@ -151,15 +174,27 @@ Specimen load_specimen(const std::filesystem::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw_input_error(meta_path.string(), 0, "", "malformed specimen metadata: {}", e.what());
   }
+  if (!(s.def.width > 0) || !(s.def.height > 0) || !std::isfinite(s.def.width) || !std::isfinite(s.def.height))
+    throw_input_error(meta_path.string(), 0, "width_m", "the specimen's size must be positive, got {} x {} m", s.def.width, s.def.height);
+  // An index column: a whole number in [0, n).
+  auto index = [](const CsvTable& t, const CsvRow& row, std::size_t col, double n, const char* of) {
+    const double v = t.number(row, col);
+    if (!(v >= 0 && v < n) || v != std::floor(v)) t.fail(row, col, fmt::format("must be a {} index in [0, {}), got {}", of, n, v));
+    return static_cast<std::uint32_t>(v);
+  };
+  const auto grains = CsvTable::read(dir / "grains.csv");
+  if (grains.rows().empty()) throw_input_error((dir / "grains.csv").string(), 0, "", "no grains");
+  const auto n_grains = static_cast<double>(grains.rows().size());
   const auto particles = CsvTable::read(dir / "particles.csv");
   const auto cx = particles.column("x_m"), cy = particles.column("y_m"), cr = particles.column("r_m"),
              cg = particles.column("grain");
   for (const auto& row : particles.rows()) {
     s.x.push_back(particles.number(row, cx)), s.y.push_back(particles.number(row, cy));
     s.r.push_back(particles.number(row, cr));
-    s.grain.push_back(static_cast<std::uint32_t>(particles.number(row, cg)));
+    if (!(s.r.back() > 0)) particles.fail(row, cr, "a radius must be positive");
+    s.grain.push_back(index(particles, row, cg, n_grains, "grain"));
   }
-  const auto grains = CsvTable::read(dir / "grains.csv");
+  if (s.x.empty()) throw_input_error((dir / "particles.csv").string(), 0, "", "no particles");
   std::vector<double> gx, gy, gr;
   for (const auto& row : grains.rows()) {
     gx.push_back(grains.number(row, grains.column("x_m"))), gy.push_back(grains.number(row, grains.column("y_m")));
@@ -170,9 +205,8 @@ Specimen load_specimen(const std::filesystem::path& dir) {
   const auto n = static_cast<double>(s.x.size());
   for (const auto& row : bonds.rows()) {
     BondedPair b;
-    const double i = bonds.number(row, bonds.column("i")), j = bonds.number(row, bonds.column("j"));
-    if (!(i >= 0 && i < n && j >= 0 && j < n)) bonds.fail(row, bonds.column("i"), "no such particle");
-    b.i = static_cast<std::uint32_t>(i), b.j = static_cast<std::uint32_t>(j);
+    b.i = index(bonds, row, bonds.column("i"), n, "particle");
+    b.j = index(bonds, row, bonds.column("j"), n, "particle");
     const auto& type = bonds.text(row, bonds.column("type"));
     if (type != "intra" && type != "boundary") bonds.fail(row, bonds.column("type"), "must be intra or boundary");
     b.boundary = type == "boundary";

@@ -3,6 +3,7 @@
 // pairs are bonded, inside a grain (parallel bond) or across a grain boundary (smooth joint with
 // the boundary's normal). Geometry only: build_world applies a material, so the intact and the
 // granulated marble share one specimen and differ only in their smooth joints (Bahrani et al.).
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -21,6 +22,7 @@ struct SpecimenDef {
   double bond_gap = 1e-3;              // bond pairs with gap <= bond_gap x R_min (spec 2.6) [-]
   double porosity = 0.16;              // target 2D porosity of the packings [-]
   double sigma0 = 0.1e6;               // isotropic genesis stress [Pa]
+  const std::atomic<bool>* stop = nullptr;  // set: genesis ends with Interrupted
 };
 
 struct BondedPair {
@@ -41,6 +43,16 @@ struct Specimen {
   std::int64_t genesis_steps = 0;
 };
 
+// What a specimen will cost before it is made: the particles its base packing needs and the
+// memory of the specimen and its tests (about 2 kB a particle with its contacts and buffers).
+struct SpecimenEstimate {
+  double particles = 0;
+  double bytes = 0;
+};
+SpecimenEstimate estimate_specimen(const MaterialDef& material, const SpecimenDef& def);
+
+// Refuses (InputError naming --size-mm, with the estimate) a specimen that needs more memory than
+// the machine has free; reports a large one through progress before the long genesis starts.
 Specimen make_specimen(const MaterialDef& material, const SpecimenDef& def,
                        const std::function<void(const std::string&)>& progress = {});
 
