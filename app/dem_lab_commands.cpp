@@ -102,6 +102,7 @@ struct LoadingOptions {
   std::string loading = "fixed";
   double platen_velocity = 0.025, fast_factor = 8, strain_limit = 0.02;
   std::optional<double> stop_fraction;
+  std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
 
 struct TestOptions {
@@ -109,6 +110,7 @@ struct TestOptions {
   std::string test = "ucs";
   double sigma3_MPa = 0;
   LoadingOptions loading;
+  bool resume = false;
 };
 
 LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions& o) {
@@ -138,11 +140,29 @@ std::vector<std::string> test_files(bool with_plot) {
   return f;
 }
 
-// One test into dir; returns its summary. A finished test's folder holds summary.json (written
-// last, atomically); an interrupted one holds interrupted.json instead, so a rerun redoes it.
+// What makes a test this test: a checkpoint of another one is never continued.
+std::string fingerprint(const Specimen& s, const MaterialDef& m, const LabDef& d) {
+  return fmt::format("material {}; specimen {:g} x {:g} mm seed {} ({} particles); test {} sigma3 {} Pa; loading {} "
+                     "{} m/s x{}; strain limit {}; stop {}; record every {}",
+                     m.file, s.def.width * 1e3, s.def.height * 1e3, s.def.seed, s.x.size(), lab_test_name(d.test), d.sigma3,
+                     d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor,
+                     d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.record_every);
+}
+
+// One test into dir; returns its summary. It writes dir/checkpoint.bin every minute and when
+// interrupted, and continues from one it finds (resume); summary.json is written last and
+// atomically: its presence is what "finished" means.
 nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& def, const fs::path& dir, bool force,
-                       bool with_plot, const std::atomic<bool>* stop, const std::string& who = "") {
+                       bool with_plot, const std::atomic<bool>* stop, const std::string& who = "", bool resume = true,
+                       std::int64_t checkpoint_steps = 0) {
   auto w = build_world(s, m);
+  const LabCheckpoint checkpoint{dir / "checkpoint.bin", fingerprint(s, m, def), checkpoint_steps, 60};
+  if (fs::exists(checkpoint.path)) {
+    if (!resume)
+      throw_input_error(checkpoint.path.string(), 0, "", "an unfinished run of this folder: --resume continues it, --force starts over");
+    say(fmt::format("{}continuing from {}", who, checkpoint.path.string()));
+  }
+  fs::create_directories(dir);
   LabResult r;
   try {
     r = run_lab_test(
@@ -152,7 +172,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
                           who, p.stage, p.step, p.axial_strain, to_MPa(p.axial_stress), to_MPa(p.peak_stress),
                           p.wall_seconds, p.eta_seconds));
         },
-        stop);
+        stop, checkpoint);
   } catch (const SimulationError& e) {
     throw NumericalFailure(fmt::format("{} test: {}", lab_test_name(def.test), e.what()));
   }
@@ -196,12 +216,16 @@ void run_test(const TestOptions& o) {
   const auto def = lab_def(o.test, o.sigma3_MPa, o.loading);
   const bool with_plot = !o.specimen.no_plot;
   if (with_plot && !reports::gnuplot_available()) throw_input_error("", 0, "gnuplot", "not found; install it or pass --no-plot");
-  OutputSet pre(o.specimen.out, o.specimen.force);
+  // --resume rewrites the outputs of the run it continues; --force alone starts over.
+  const bool overwrite = o.specimen.force || o.resume;
+  OutputSet pre(o.specimen.out, overwrite);
   for (const auto& f : test_files(with_plot)) pre.reserve(f);
   pre.check_writable();
+  if (o.specimen.force && !o.resume) fs::remove(fs::path(o.specimen.out) / "checkpoint.bin");
   InterruptScope interrupt;
   const auto s = specimen_for(o.specimen, m, interrupt.flag());
-  const auto summary = run_one(s, m, def, o.specimen.out, o.specimen.force, with_plot, interrupt.flag());
+  const auto summary = run_one(s, m, def, o.specimen.out, overwrite, with_plot, interrupt.flag(), "", o.resume,
+                               o.loading.checkpoint_steps);
   print(o.specimen.as_json ? gbmlab::json_text(summary) : test_text(summary));
   say(fmt::format("test written to {}/", o.specimen.out));
 }
@@ -317,7 +341,9 @@ void run_suite(const SuiteOptions& o) {
     test_jobs.push_back({mem.name, [&, k] {
                            const auto& me = members[k];
                            const auto s = load_specimen(root / fmt::format("seed{}", me.seed) / "specimen");
-                           return run_one(s, m, me.def, me.dir, true, with_plot, interrupt.flag(), me.name + ": ").dump();
+                           return run_one(s, m, me.def, me.dir, true, with_plot, interrupt.flag(), me.name + ": ", true,
+                                          o.loading.checkpoint_steps)
+                               .dump();
                          }});
   }
   if (failures.empty()) {
@@ -382,6 +408,8 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--fast-factor", o.fast_factor, "adaptive: speed in the linear part, x --platen-velocity-m-s")->capture_default_str();
   c->add_option("--strain-limit", o.strain_limit, "end the test at this axial strain (reported as the stop reason)")->capture_default_str();
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
+  c->add_option("--checkpoint-every-steps", o.checkpoint_steps,
+                "a checkpoint (OUT/checkpoint.bin) every this many steps too, besides once a minute");
 }
 
 void add_specimen_options(CLI::App* c, SpecimenOptions& o, bool with_out_required, bool with_seed = true) {
@@ -413,6 +441,7 @@ void add_dem_lab_commands(CLI::App& dem) {
   t->add_option("--sigma3-MPa", to->sigma3_MPa, "confinement of a biaxial test [MPa]");
   t->add_option("--specimen", to->specimen.specimen_dir, "a folder written by 'dem specimen' (default: make one)");
   add_loading_options(t, to->loading);
+  t->add_flag("--resume", to->resume, "continue an interrupted or killed test from OUT/checkpoint.bin (the same bits as the uninterrupted run)");
   t->footer("Example: gbmlab dem test --material data/dem/marble_intact.toml --test biaxial --sigma3-MPa 10 "
             "--size-mm 10x25 --out /tmp/biax10");
   t->callback([to] { run_test(*to); });

@@ -11,7 +11,7 @@ packages=(
   libfmt-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev  # text, CLI, JSON, TOML configs
   openmpi-bin libopenmpi-dev  # ensembles across machines (mpirun)
   doctest-dev  # tests
-  gnuplot-nox  # plots
+  gnuplot-nox python3  # plots; the main job's index (scripts/main_index.py)
 )
 
 missing=()

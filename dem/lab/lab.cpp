@@ -9,6 +9,9 @@
 
 #include "common/error.hpp"
 #include "dem/lab/servo.hpp"
+#include "common/files.hpp"
+#include "common/output_files.hpp"
+#include "dem/engine/checkpoint.hpp"
 #include "dem/engine/step.hpp"
 
 namespace gbmlab::dem {
@@ -158,93 +161,181 @@ Rig set_up_boundaries(World& w, const LabDef& def) {
   return g;
 }
 
-// Stage 2 (biaxial): all four walls servo-controlled until the specimen holds sigma3.
-void isotropic_stage(World& w, const Rig& g, const LabDef& def, Monitor& mon, LabResult& r) {
-  const double dt = w.dt;
-  std::vector<ServoWall> all = g.lateral;
-  all.push_back({g.bottom, 0, 1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
-  all.push_back({g.top, 0, -1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
-  const std::int64_t step0 = w.step;
+// The platen speed through the loading stage: a ramp, then fixed or adaptive (LabDef). Adaptive
+// decisions are taken at records, from what the records show; between records the speed moves
+// linearly to the next decision, so the specimen sees no jump. Plain data: a checkpoint keeps it.
+struct PlatenSpeed {
+  double first = 0, from = 0, to = 0;  // [m/s]
+  std::int64_t decided = 0;
+  std::vector<double> ratios;          // the last unbalanced-force ratios
+
+  static PlatenSpeed start(const LabDef& def) {
+    const double v = def.loading == Loading::adaptive ? std::min(2.0, def.fast_factor) * def.platen_velocity : def.platen_velocity;
+    return {v, v, v, 0, {}};
+  }
+
+  // Speed in step k of the loading (k from 0) [m/s].
+  double at(const LabDef& def, std::int64_t k) const {
+    if (k + 1 < def.ramp_steps || def.loading == Loading::fixed)
+      return first * std::min(1.0, static_cast<double>(k + 1) / def.ramp_steps);
+    const double f = std::min(1.0, static_cast<double>(k - decided) / def.record_every);
+    return from + f * (to - from);
+  }
+
+  // A record at step k with its unbalanced-force ratio.
+  void observe(const LabDef& def, std::int64_t k, double unbalanced_ratio) {
+    if (def.loading == Loading::fixed || k + 1 < def.ramp_steps) return;
+    ratios.push_back(unbalanced_ratio);
+    if (ratios.size() > static_cast<std::size_t>(def.unbalanced_records)) ratios.erase(ratios.begin());
+    auto sorted = ratios;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double R = sorted[sorted.size() / 2];
+    from = at(def, k);
+    const double scale = R > 0 ? std::sqrt(def.unbalanced_target / R) : 1 + def.speed_change;
+    to = from * std::clamp(scale, 1 - 2 * def.speed_change, 1 + def.speed_change);
+    to = std::clamp(to, def.platen_velocity, def.fast_factor * def.platen_velocity);
+    decided = k;
+  }
+};
+
+// Everything a test is, between two steps: the rig, where the stages are, what the loading has
+// measured so far. With the world it is the whole test: a checkpoint writes both, and a test
+// continued from one gives the bits of the uninterrupted run.
+struct LabState {
+  enum Stage : std::int32_t { isotropic = 1, loading = 2, done = 3 } stage = isotropic;
+  Rig rig;
+  std::int64_t step0 = 0;            // the test's first step
+  double wall_seconds_before = 0;    // spent before the last resume [s]
+  // isotropic stage
+  std::vector<ServoWall> servo_all;
+  std::int64_t iso_k = 0;
   int within = 0;
-  for (std::int64_t k = 0; k < def.isotropic_max_steps && within < def.isotropic_settle_steps; ++k) {
+  // loading stage
+  bool loading_started = false;
+  std::int64_t load0 = 0;
+  double t_load0 = 0, H_ref = 0, W_ref = 0, L_grip = 0;
+  double pulled = 0, v = 0, peak = 0, sigma3_sum = 0;
+  std::uint64_t sigma3_n = 0, events0 = 0;
+  bool past_peak = false;
+  PlatenSpeed speed;
+  LabResult r;
+};
+
+template <typename Archive, typename S>
+void state_fields(Archive& a, S& st) {
+  a(st.stage), a(st.step0), a(st.wall_seconds_before);
+  auto& g = st.rig;
+  a(g.box), a(g.W0), a(g.H0), a(g.t), a(g.band), a(g.y_mid), a(g.bottom), a(g.top), a(g.grip_low), a(g.grip_high), a(g.lateral);
+  a(st.servo_all), a(st.iso_k), a(st.within);
+  a(st.loading_started), a(st.load0), a(st.t_load0), a(st.H_ref), a(st.W_ref), a(st.L_grip);
+  a(st.pulled), a(st.v), a(st.peak), a(st.sigma3_sum), a(st.sigma3_n), a(st.events0), a(st.past_peak);
+  a(st.speed.first), a(st.speed.from), a(st.speed.to), a(st.speed.decided), a(st.speed.ratios);
+  auto& r = st.r;
+  a(r.records), a(r.peak_strain), a(r.cracks_at_peak), a(r.sigma3_worst_error), a(r.interrupted);
+}
+
+constexpr std::uint64_t kCheckpointMagic = 0x6c61622d73746174ull;  // "lab-stat"
+
+void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& st) {
+  BinaryWriter out;
+  out.put(kCheckpointMagic);
+  out.put(cp.fingerprint);
+  write_world(out, w);
+  state_fields(out, st);
+  write_file_atomic(cp.path, out.bytes());
+}
+
+// The test in the checkpoint, when there is one of this very test; nullopt when there is none.
+std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
+  if (cp.path.empty() || !std::filesystem::exists(cp.path)) return std::nullopt;
+  BinaryReader in(read_file(cp.path), cp.path.string());
+  std::uint64_t magic = 0;
+  std::string fingerprint;
+  in.get(magic);
+  if (magic != kCheckpointMagic) throw_input_error(cp.path.string(), 0, "", "not a test checkpoint");
+  in.get(fingerprint);
+  if (fingerprint != cp.fingerprint)
+    throw_input_error(cp.path.string(), 0, "", "a checkpoint of another test ({}); remove it or use another folder", fingerprint);
+  read_world(in, w);
+  LabState st;
+  state_fields(in, st);
+  if (!in.at_end()) throw_input_error(cp.path.string(), 0, "", "trailing bytes: not a whole checkpoint");
+  return st;
+}
+
+// Between steps: writes a checkpoint when one is due (every_steps or every_seconds since the last).
+struct Checkpointer {
+  const LabCheckpoint& cp;
+  std::int64_t last_step;
+  Clock::time_point last = Clock::now();
+  void maybe(const World& w, const LabState& st, double seconds) {
+    if (cp.path.empty()) return;
+    const bool by_steps = cp.every_steps > 0 && w.step - last_step >= cp.every_steps;
+    const bool by_time = cp.every_seconds > 0 && std::chrono::duration<double>(Clock::now() - last).count() >= cp.every_seconds;
+    if (!by_steps && !by_time) return;
+    LabState copy = st;
+    copy.wall_seconds_before = seconds;
+    write_checkpoint(cp, w, copy);
+    last_step = w.step, last = Clock::now();
+  }
+};
+
+// Stage 2 (biaxial): all four walls servo-controlled until the specimen holds sigma3.
+void isotropic_stage(World& w, LabState& st, const LabDef& def, Monitor& mon, Checkpointer& cp) {
+  const auto& g = st.rig;
+  if (st.servo_all.empty()) {
+    const double dt = w.dt;
+    st.servo_all = g.lateral;
+    st.servo_all.push_back({g.bottom, 0, 1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
+    st.servo_all.push_back({g.top, 0, -1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
+  }
+  auto& all = st.servo_all;
+  for (; st.iso_k < def.isotropic_max_steps && st.within < def.isotropic_settle_steps; ++st.iso_k) {
     for (auto& s : all) s.length = (s.wall == g.bottom || s.wall == g.top) ? g.lateral_gap(w) : g.platen_gap(w);
     apply_servo(w, all);
     step(w);
-    within = servo_error(w, all) < def.isotropic_tolerance ? within + 1 : 0;
+    st.within = servo_error(w, all) < def.isotropic_tolerance ? st.within + 1 : 0;
     if (mon.stopped()) {
-      r.interrupted = true;
-      break;
+      st.r.interrupted = true;
+      return;
     }
-    if (mon.due()) mon.progress({w.step - step0, 0, 0, 0, mon.seconds(), 0, "isotropic"});
+    if (mon.due()) mon.progress({st.iso_k + 1, 0, 0, 0, mon.seconds(), 0, "isotropic"});
+    if (((st.iso_k + 1) % def.record_every) == 0) {
+      ++st.iso_k;  // this step is done: a resumed test starts at the next one
+      cp.maybe(w, st, st.wall_seconds_before + mon.seconds());
+      --st.iso_k;
+    }
   }
-  if (within < def.isotropic_settle_steps && !r.interrupted)
+  if (st.within < def.isotropic_settle_steps)
     throw SimulationError(w.step, fmt::format("the confining servo did not settle at sigma3 within {} steps",
                                               def.isotropic_max_steps));
   set_wall_velocity(w, g.bottom, 0, 0);
   set_wall_velocity(w, g.top, 0, 0);
+  st.stage = LabState::loading;
 }
-
-// The platen speed through the loading stage: a ramp, then fixed or adaptive (LabDef). Adaptive
-// decisions are taken at records, from what the records show; between records the speed moves
-// linearly to the next decision, so the specimen sees no jump.
-class PlatenSpeed {
-public:
-  explicit PlatenSpeed(const LabDef& def)
-      : def_(def),
-        first_(def.loading == Loading::adaptive ? std::min(2.0, def.fast_factor) * def.platen_velocity : def.platen_velocity),
-        from_(first_), to_(first_) {}
-
-  // Speed in step k of the loading (k from 0) [m/s].
-  double at(std::int64_t k) const {
-    if (k + 1 < def_.ramp_steps || def_.loading == Loading::fixed)
-      return first_ * std::min(1.0, static_cast<double>(k + 1) / def_.ramp_steps);
-    const double f = std::min(1.0, static_cast<double>(k - decided_) / def_.record_every);
-    return from_ + f * (to_ - from_);
-  }
-
-  // A record at step k with its unbalanced-force ratio.
-  void observe(std::int64_t k, double unbalanced_ratio) {
-    if (def_.loading == Loading::fixed || k + 1 < def_.ramp_steps) return;
-    ratios_.push_back(unbalanced_ratio);
-    if (ratios_.size() > static_cast<std::size_t>(def_.unbalanced_records)) ratios_.erase(ratios_.begin());
-    auto sorted = ratios_;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double R = sorted[sorted.size() / 2];
-    from_ = at(k);
-    const double scale = R > 0 ? std::sqrt(def_.unbalanced_target / R) : 1 + def_.speed_change;
-    to_ = from_ * std::clamp(scale, 1 - 2 * def_.speed_change, 1 + def_.speed_change);
-    to_ = std::clamp(to_, def_.platen_velocity, def_.fast_factor * def_.platen_velocity);
-    decided_ = k;
-  }
-
-private:
-  const LabDef& def_;
-  double first_, from_, to_;
-  std::int64_t decided_ = 0;
-  std::vector<double> ratios_;
-};
 
 // Stage 3: platens (or grips) at the platen speed after a ramp, lateral servo, a record every
 // record_every steps, until the post-peak stop, the strain limit or an interruption.
-void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t events0, LabResult& r) {
+void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Checkpointer& cp) {
+  auto& g = st.rig;
+  auto& r = st.r;
   const double stop_fraction =
       def.stop_fraction.value_or(def.test == LabTest::tension ? 0.5 : def.test == LabTest::ucs ? 0.8 : 0.9);
-  const std::int64_t load0 = w.step;
-  const double t_load0 = w.time;
-  const double H_ref = def.test == LabTest::tension ? g.H0 : g.platen_gap(w);
-  const double W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
-  const double L_grip = g.H0 * (1 - 2 * def.grip_fraction);
-  double pulled = 0;  // grip separation added [m]
-  double v = 0;       // platen velocity this step [m/s]
-  double peak = 0, sigma3_sum = 0;
-  std::size_t sigma3_n = 0;
-  bool past_peak = false;
-  PlatenSpeed speed(def);
+  if (!st.loading_started) {
+    st.loading_started = true;
+    st.events0 = w.events.size();
+    st.load0 = w.step;
+    st.t_load0 = w.time;
+    st.H_ref = def.test == LabTest::tension ? g.H0 : g.platen_gap(w);
+    st.W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
+    st.L_grip = g.H0 * (1 - 2 * def.grip_fraction);
+    st.speed = PlatenSpeed::start(def);
+  }
 
   auto record = [&] {
     LabRecord rec;
-    rec.step = w.step - load0;
-    rec.time = w.time - t_load0;
+    rec.step = w.step - st.load0;
+    rec.time = w.time - st.t_load0;
     double width;
     if (def.test == LabTest::tension) {
       double f_high = 0, f_low = 0;
@@ -252,37 +343,37 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       for (auto q : g.grip_low) f_low += w.particles.fy[q];
       rec.axial_stress = 0.5 * (f_high - f_low) / (g.W0 * g.t);  // grips pulled apart: negative (tension)
       rec.platen_imbalance = imbalance(f_high, f_low);
-      rec.axial_strain = -pulled / L_grip;
+      rec.axial_strain = -st.pulled / st.L_grip;
       width = mid_width(w, g.y_mid, g.band);
     } else {
       width = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
       rec.axial_stress =
           0.5 * (w.walls.fy[g.top] - w.walls.fy[g.bottom]) / ((def.test == LabTest::biaxial ? width : g.W0) * g.t);
-      rec.axial_strain = (H_ref - g.platen_gap(w)) / H_ref;
+      rec.axial_strain = (st.H_ref - g.platen_gap(w)) / st.H_ref;
       rec.platen_imbalance = imbalance(w.walls.fy[g.top], w.walls.fy[g.bottom]);
       if (def.test == LabTest::biaxial)
         rec.lateral_stress =
             0.5 * (wall_normal_force(w, g.lateral[0]) + wall_normal_force(w, g.lateral[1])) / (g.platen_gap(w) * g.t);
     }
-    rec.lateral_strain = -(width - W_ref) / W_ref;
+    rec.lateral_strain = -(width - st.W_ref) / st.W_ref;
     rec.volumetric_strain = rec.axial_strain + rec.lateral_strain;
-    rec.cracks = classify(std::span<const BreakEvent>(w.events).subspan(events0));
+    rec.cracks = classify(std::span<const BreakEvent>(w.events).subspan(st.events0));
     rec.unbalanced_ratio = unbalanced_ratio(w);
-    rec.platen_velocity = v;
+    rec.platen_velocity = st.v;
     return rec;
   };
 
-  r.records.push_back(record());
+  if (r.records.empty()) r.records.push_back(record());
   while (true) {
-    const auto k = w.step - load0;
-    v = speed.at(k);
+    const auto k = w.step - st.load0;
+    st.v = st.speed.at(def, k);
     if (def.test == LabTest::tension) {
-      for (auto q : g.grip_high) prescribe_velocity(w, q, 0, v);
-      for (auto q : g.grip_low) prescribe_velocity(w, q, 0, -v);
-      pulled += 2 * v * w.dt;
+      for (auto q : g.grip_high) prescribe_velocity(w, q, 0, st.v);
+      for (auto q : g.grip_low) prescribe_velocity(w, q, 0, -st.v);
+      st.pulled += 2 * st.v * w.dt;
     } else {
-      set_wall_velocity(w, g.bottom, 0, v);
-      set_wall_velocity(w, g.top, 0, -v);
+      set_wall_velocity(w, g.bottom, 0, st.v);
+      set_wall_velocity(w, g.top, 0, -st.v);
     }
     if (!g.lateral.empty()) {
       for (auto& s : g.lateral) s.length = g.platen_gap(w);
@@ -295,25 +386,25 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
     r.records.push_back(rec);
     const double strength = def.test == LabTest::tension ? -rec.axial_stress : rec.axial_stress - rec.lateral_stress;
     if (def.test == LabTest::biaxial) {
-      sigma3_sum += rec.lateral_stress, ++sigma3_n;
+      st.sigma3_sum += rec.lateral_stress, ++st.sigma3_n;
       r.sigma3_worst_error = std::max(r.sigma3_worst_error, std::abs(rec.lateral_stress - def.sigma3) / def.sigma3);
     }
-    if (strength > peak) {
-      peak = strength;
+    if (strength > st.peak) {
+      st.peak = strength;
       r.peak_strain = rec.axial_strain;
       r.cracks_at_peak = rec.cracks;
-      past_peak = false;
-    } else if (peak > 0 && strength < def.post_peak_drop * peak && r.cracks_at_peak.total() > 0) {
-      past_peak = true;  // a real peak, with cracks: not a start-up fluctuation of an intact specimen
+      st.past_peak = false;
+    } else if (st.peak > 0 && strength < def.post_peak_drop * st.peak && r.cracks_at_peak.total() > 0) {
+      st.past_peak = true;  // a real peak, with cracks: not a start-up fluctuation of an intact specimen
     }
-    speed.observe(k, rec.unbalanced_ratio);
+    st.speed.observe(def, k, rec.unbalanced_ratio);
     if (mon.due()) {
       const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);
-      mon.progress({rec.step, rec.axial_strain, rec.axial_stress, peak, secs,
+      mon.progress({rec.step, rec.axial_strain, rec.axial_stress, st.peak, st.wall_seconds_before + secs,
                     rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
     }
-    if (past_peak && strength < stop_fraction * peak) {
+    if (st.past_peak && strength < stop_fraction * st.peak) {
       r.stop_reason = fmt::format("post-peak: strength fell below {} of the peak", stop_fraction);
       break;
     }
@@ -326,12 +417,14 @@ void load_to_stop(World& w, Rig& g, const LabDef& def, Monitor& mon, std::size_t
       r.stop_reason = "interrupted";
       break;
     }
+    cp.maybe(w, st, st.wall_seconds_before + mon.seconds());
   }
-  r.peak_stress = peak;
-  r.peak_confirmed = past_peak;
-  if (sigma3_n) r.sigma3_mean = sigma3_sum / static_cast<double>(sigma3_n);
-  r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(events0), w.events.end());
-  for (auto& e : r.events) e.step -= load0;
+  r.peak_stress = st.peak;
+  r.peak_confirmed = st.past_peak;
+  if (st.sigma3_n) r.sigma3_mean = st.sigma3_sum / static_cast<double>(st.sigma3_n);
+  r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(st.events0), w.events.end());
+  for (auto& e : r.events) e.step -= st.load0;
+  st.stage = LabState::done;
 }
 
 // Stage 4: secant E and nu at half the peak on the way up (spec 5.5), crack initiation.
@@ -367,19 +460,30 @@ void post_process(const LabDef& def, LabResult& r) {
 }  // namespace
 
 LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
-                       const std::atomic<bool>* stop) {
+                       const std::atomic<bool>* stop, const LabCheckpoint& checkpoint) {
   validate(def);
-  LabResult r;
-  r.def = def;
   Monitor mon{progress, stop, def.progress_seconds};
-  const std::int64_t step0 = w.step;
-  auto rig = set_up_boundaries(w, def);
-  if (def.test == LabTest::biaxial) isotropic_stage(w, rig, def, mon, r);
-  if (!r.interrupted) load_to_stop(w, rig, def, mon, w.events.size(), r);
+  LabState st;
+  if (auto resumed = read_checkpoint(checkpoint, w)) {
+    st = std::move(*resumed);
+  } else {
+    st.step0 = w.step;
+    st.rig = set_up_boundaries(w, def);
+    st.stage = def.test == LabTest::biaxial ? LabState::isotropic : LabState::loading;
+  }
+  st.r.def = def;
+  Checkpointer cp{checkpoint, w.step};
+  if (st.stage == LabState::isotropic) isotropic_stage(w, st, def, mon, cp);
+  if (st.stage == LabState::loading && !st.r.interrupted) load_to_stop(w, st, def, mon, cp);
+  auto& r = st.r;
   post_process(def, r);
-  r.steps = w.step - step0;
+  r.steps = w.step - st.step0;
   r.dt = w.dt;
-  r.wall_seconds = mon.seconds();
+  r.wall_seconds = st.wall_seconds_before + mon.seconds();
+  if (!checkpoint.path.empty()) {
+    if (r.interrupted) write_checkpoint(checkpoint, w, [&] { auto c = st; c.wall_seconds_before = r.wall_seconds; return c; }());
+    else std::filesystem::remove(checkpoint.path);
+  }
   return r;
 }
 

@@ -10,6 +10,7 @@
 // stress as a negative axial stress.
 #include <array>
 #include <atomic>
+#include <filesystem>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -120,11 +121,22 @@ struct LabResult {
   std::string stop_reason;
 };
 
+// Checkpoints of a test: written atomically (write, then rename) into `path` every every_steps
+// steps or every_seconds seconds, whichever comes first, and when the test is interrupted; removed
+// when it ends. With a checkpoint at `path` a test continues from it (the fingerprint must match:
+// a checkpoint of another test is an error) and ends with the bits of the uninterrupted run.
+struct LabCheckpoint {
+  std::filesystem::path path;       // empty: no checkpoints
+  std::string fingerprint;          // what test this is (material, specimen, settings)
+  std::int64_t every_steps = 0;     // 0: not by steps
+  double every_seconds = 60;        // [s]; 0: not by time
+};
+
 // Runs the test on w (particles and contacts of a specimen; walls are added here), in four stages:
 // set up the boundaries, bring a biaxial specimen to sigma3, load to the stop rule, read E, nu
 // and crack initiation. Threads are the caller's (OpenMP's current setting); nothing process-wide
 // is changed here.
 LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress = {},
-                       const std::atomic<bool>* stop = nullptr);
+                       const std::atomic<bool>* stop = nullptr, const LabCheckpoint& checkpoint = {});
 
 }  // namespace gbmlab::dem

@@ -4,7 +4,9 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <chrono>
 #include <iterator>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -224,4 +226,42 @@ TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.cs
   CHECK(failed.out.find("seed1/biaxial_200000MPa: biaxial test") != std::string::npos);
   CHECK(std::filesystem::exists(dir / "failing" / "seed1" / "ucs" / "summary.json"));
   CHECK_FALSE(std::filesystem::exists(dir / "failing" / "triaxial.csv"));
+}
+
+TEST_CASE("cli: a test killed (SIGKILL) at a random moment and resumed gives the uninterrupted run's bits, 5 times") {
+  const auto dir = scratch("cli_kill");
+  const std::string bin = GBMLAB_BINARY_DIR "/gbmlab";
+  REQUIRE(gbmlab("dem specimen --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 --seed 7 "
+                 "--no-plot --out " + (dir / "spec").string()).code == 0);
+  const std::string test = "dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --specimen " +
+                           (dir / "spec").string() + " --test biaxial --sigma3-MPa 5 --no-plot --checkpoint-every-steps 2000 --out ";
+  REQUIRE(gbmlab(test + (dir / "whole").string()).code == 0);
+  auto text = [](const std::filesystem::path& f, bool drop_wall_time) {
+    std::ifstream in(f);
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      if (!drop_wall_time || line.find("wall_time_s") == std::string::npos) out += line + "\n";
+    return out;
+  };
+  int killed_with_checkpoint = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto run = dir / ("run" + std::to_string(rep));
+    const auto pid_file = dir / "pid";
+    const std::string start = "OMP_NUM_THREADS=1 " + bin + " " + test + run.string() + " > /dev/null 2>&1 & echo $! > " + pid_file.string();
+    REQUIRE(std::system(start.c_str()) == 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250 + 230 * rep));  // a different moment each time
+    std::ifstream pid_in(pid_file);
+    std::string pid;
+    pid_in >> pid;
+    REQUIRE(std::system(("kill -9 " + pid + " 2>/dev/null; sleep 0.2").c_str()) == 0);
+    killed_with_checkpoint += std::filesystem::exists(run / "checkpoint.bin");
+    CHECK_FALSE(std::filesystem::exists(run / "summary.json"));  // killed before it finished
+    const auto resumed = gbmlab(test + run.string() + " --resume");
+    REQUIRE(resumed.code == 0);
+    CHECK(text(run / "stress_strain.csv", false) == text(dir / "whole" / "stress_strain.csv", false));
+    CHECK(text(run / "cracks.csv", false) == text(dir / "whole" / "cracks.csv", false));
+    CHECK(text(run / "summary.json", true) == text(dir / "whole" / "summary.json", true));
+    CHECK_FALSE(std::filesystem::exists(run / "checkpoint.bin"));  // removed once finished
+  }
+  CHECK(killed_with_checkpoint >= 3);  // most kills hit a run that had written a checkpoint
 }
