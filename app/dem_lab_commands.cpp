@@ -100,7 +100,7 @@ void run_specimen(const SpecimenOptions& o) {
 // How a test loads and when it stops: the same for one test and for every test of a suite.
 struct LoadingOptions {
   std::string loading = "fixed";
-  double platen_velocity = 0.025, fast_factor = 8, strain_limit = 0.02;
+  double platen_velocity = 0.025, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
   std::optional<double> stop_fraction;
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
@@ -126,6 +126,8 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.loading = o.loading == "adaptive" ? Loading::adaptive : Loading::fixed;
   require_range(o.fast_factor, 1, 100, "--fast-factor");
   d.fast_factor = o.fast_factor;
+  require_range(o.unbalanced_target, 1e-7, 0.1, "--unbalanced-target");
+  d.unbalanced_target = o.unbalanced_target;
   require_range(o.strain_limit, 1e-6, 0.5, "--strain-limit");
   d.strain_limit = o.strain_limit;
   if (o.stop_fraction) require_range(*o.stop_fraction, 0, 0.99, "--stop-fraction");
@@ -405,7 +407,10 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   add_renamed_option(c, "--platen-velocity-m-s", "--platen-velocity", o.platen_velocity,
                      "each platen or grip [m/s] (adaptive: the speed near the peak)")
       ->capture_default_str();
-  c->add_option("--fast-factor", o.fast_factor, "adaptive: speed in the linear part, x --platen-velocity-m-s")->capture_default_str();
+  c->add_option("--fast-factor", o.fast_factor, "adaptive: the fastest speed, x --platen-velocity-m-s")->capture_default_str();
+  c->add_option("--unbalanced-target", o.unbalanced_target,
+                "adaptive: the unbalanced-force ratio the speed is held to (lower: slower, closer to quasi-static)")
+      ->capture_default_str();
   c->add_option("--strain-limit", o.strain_limit, "end the test at this axial strain (reported as the stop reason)")->capture_default_str();
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,

@@ -14,6 +14,7 @@
 
 #include "common/error.hpp"
 #include "fitting/detail/gsl_init.hpp"
+#include "fitting/minimize.hpp"
 
 namespace gbmlab::fitting {
 namespace {
@@ -74,7 +75,7 @@ std::size_t free_base(const Layout& L) {
 // kept; everything else starts where the previous fit left it. Tolerances are those of a
 // decision, not of a publication: each evaluation may be a simulation.
 FitResult fit_active(const CachedModel& model, std::span<const Observation> obs, const Layout& L,
-                     const std::set<std::size_t>& active, const std::vector<double>& start,
+                     const std::set<std::size_t>& active, const std::vector<double>& start, const DiagnoseDef& dd,
                      std::optional<std::size_t> fresh = std::nullopt) {
   LeastSquaresProblem p;
   for (std::size_t k = 0; k < L.base.size(); ++k) {
@@ -98,7 +99,7 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
     for (std::size_t i = 0; i < obs.size(); ++i) r[i] = (pred[i] - obs[i].value) / obs[i].sigma;
     return true;
   };
-  const FitDef def{.tolerance = 1e-8, .normalized_residuals = true};
+  const FitDef def{.loss = dd.loss, .loss_scale = dd.loss_scale, .tolerance = 1e-8, .normalized_residuals = true};
 
   std::vector<std::vector<double>> choices;
   for (std::size_t v : varying) {
@@ -129,10 +130,6 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
 
 double chi2_of(const FitResult& f) { return f.rss; }
 
-double aicc(double chi2, std::size_t k, std::size_t n) {
-  const double kk = static_cast<double>(k), nn = static_cast<double>(n);
-  return chi2 + 2 * kk + (nn - kk - 1 > 0 ? 2 * kk * (kk + 1) / (nn - kk - 1) : std::numeric_limits<double>::infinity());
-}
 
 }  // namespace
 
@@ -193,29 +190,54 @@ Localisation localise(std::span<const Observation> obs, std::span<const double> 
   return L;
 }
 
-std::size_t estimate_sigma(std::vector<Observation>& obs, double (*fallback)(double)) {
-  std::map<std::pair<std::string, double>, std::vector<std::size_t>> reps;
-  for (std::size_t i = 0; i < obs.size(); ++i) reps[{obs[i].group, obs[i].x}].push_back(i);
-  double ss = 0, dof = 0;
-  for (const auto& [key, idx] : reps) {
-    if (idx.size() < 2) continue;
-    double m = 0;
-    for (auto i : idx) m += obs[i].value / static_cast<double>(idx.size());
-    for (auto i : idx) ss += (obs[i].value - m) * (obs[i].value - m);
-    dof += static_cast<double>(idx.size() - 1);
+ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double> e, std::size_t k) {
+  ErrorModel m;
+  std::vector<std::size_t> idx;
+  std::map<std::pair<std::string, double>, int> seen;
+  std::size_t others = 0;  // estimated, but not informing the fit
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (++seen[{obs[i].group, obs[i].x}] == 2) ++m.replicate_groups;
+    if (obs[i].sigma_given) continue;
+    if (obs[i].informs_error) idx.push_back(i);
+    else ++others;
   }
-  const double pooled = dof >= 2 ? std::sqrt(ss / dof) : 0;
-  std::size_t from_replicates = 0;
-  for (auto& o : obs) {
-    if (o.sigma > 0) continue;
-    if (pooled > 0 && o.group != "tension") {
-      o.sigma = pooled;
-      ++from_replicates;
-    } else {
-      o.sigma = fallback(o.value);
+  m.n_estimated = idx.size() + others;
+  if (idx.empty()) return m;
+  m.estimated = true;
+  const double n = static_cast<double>(obs.size());
+  // Residual variance is biased low by the fitted parameters: scale by n / (n - k).
+  const double dof_factor = n > static_cast<double>(k) + 1 ? n / (n - static_cast<double>(k)) : 2.0;
+  std::vector<double> scale;
+  for (auto i : idx) scale.push_back(std::abs(obs[i].value));
+  std::nth_element(scale.begin(), scale.begin() + static_cast<std::ptrdiff_t>(scale.size() / 2), scale.end());
+  const double typical = std::max(scale[scale.size() / 2], 1e-9);
+  const double a_lo = 1e-4 * typical, a_hi = 10 * typical, c_lo = 1e-4, c_hi = 1.0;
+  auto unpack = [&](std::span<const double> v) {
+    return std::pair{std::clamp(std::exp(v[0]), a_lo, a_hi), std::clamp(std::exp(v[1]), c_lo, c_hi)};
+  };
+  auto nll = [&](std::span<const double> v) {
+    const auto [a, c] = unpack(v);
+    double f = 0;
+    for (auto i : idx) {
+      const double s2 = a * a + c * c * obs[i].value * obs[i].value;
+      f += 0.5 * e[i] * e[i] * dof_factor / s2 + 0.5 * std::log(s2);
     }
+    return f;
+  };
+  // Two starts (mostly absolute, mostly relative): the likelihood can have a ridge between them.
+  MinimumResult best;
+  for (const auto& x0 : {std::vector<double>{std::log(0.03 * typical), std::log(1e-3)},
+                         std::vector<double>{std::log(1e-3 * typical), std::log(0.03)}}) {
+    auto r = minimize_simplex(nll, x0, {1.0, 1.0}, 1e-8, 2000);
+    if (best.x.empty() || r.f < best.f) best = std::move(r);
   }
-  return from_replicates;
+  std::tie(m.sigma_abs, m.relative) = unpack(best.x);
+  for (auto& o : obs) {
+    if (o.sigma_given) continue;
+    const double c = std::max(m.relative, o.min_relative);
+    o.sigma = o.informs_error ? std::sqrt(m.sigma_abs * m.sigma_abs + c * c * o.value * o.value) : std::max(c * std::abs(o.value), 1e-9);
+  }
+  return m;
 }
 
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {
@@ -250,30 +272,63 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
     if (!(o.sigma > 0) || !std::isfinite(o.value))
       throw_input_error("", o.line, "sigma", "observation '{}' needs a finite value and a positive sigma", o.label);
 
-  const CachedModel cached(model, obs);
+  // The working copy: its sigmas are refined by the error model; predictions never read them.
+  std::vector<Observation> work(obs.begin(), obs.end());
+  const bool estimated = std::any_of(work.begin(), work.end(), [](const Observation& o) { return !o.sigma_given; });
+  const CachedModel cached(model, work);
   Diagnosis d;
   d.model = model.name();
   const auto given = given_parameters(model);
   if (!cached.predict(given, d.base_responses))
     throw_input_error("", 0, "parameters", "the base model cannot be evaluated at its given parameters");
-  double ss = 0;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    d.base_z.push_back((d.base_responses[i] - obs[i].value) / obs[i].sigma);
-    ss += std::pow(d.base_responses[i] - obs[i].value, 2);
-  }
-  d.gap_before_rms = std::sqrt(ss / static_cast<double>(obs.size()));
-  d.base_where = localise(obs, d.base_z, def.z_flag);
+  const std::size_t n = work.size();
+
+  // A null fit, and with an estimated error model: its error model, then the null again with the
+  // new sigmas, until they settle (a few passes: the weights move the fit only a little).
+  auto fit_null = [&](const std::set<std::size_t>& active, const std::vector<double>& from, ErrorModel& em) {
+    auto fit = fit_active(cached, work, L, active, from, def);
+    for (int pass = 0; estimated && pass < 4 && !fit.residuals.empty(); ++pass) {
+      std::vector<double> e(n), before(n);
+      for (std::size_t i = 0; i < n; ++i) e[i] = fit.residuals[i] * work[i].sigma, before[i] = work[i].sigma;
+      em = fit_error_model(work, e, fit.n_free);
+      fit = fit_active(cached, work, L, active, fit.values, def);
+      double change = 0;
+      for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(work[i].sigma / before[i] - 1));
+      if (change < 0.01) break;
+    }
+    return fit;
+  };
+  // Information criteria: with known sigmas the chi-square; with an estimated error model the
+  // residual variance is profiled out (n ln(RSS/n)).
+  auto criterion = [&](double chi2, std::size_t k, double penalty) {
+    const double kk = static_cast<double>(k), nn = static_cast<double>(n);
+    const double fit_term = estimated ? nn * std::log(chi2 / nn) : chi2;
+    return fit_term + penalty * kk;
+  };
+  auto aicc_of = [&](double chi2, std::size_t k) {
+    const double kk = static_cast<double>(k), nn = static_cast<double>(n);
+    return criterion(chi2, k, 2.0) + (nn - kk - 1 > 0 ? 2 * kk * (kk + 1) / (nn - kk - 1) : std::numeric_limits<double>::infinity());
+  };
+  auto bic_of = [&](double chi2, std::size_t k) { return criterion(chi2, k, std::log(static_cast<double>(n))); };
 
   std::set<std::size_t> active;
   std::vector<double> start = given;
-  const std::size_t n = obs.size();
   for (int round = 0; round < def.max_rounds; ++round) {
     Round r;
     for (auto e : active) r.active.push_back(L.effects[e].name);
-    r.null_fit = fit_active(cached, obs, L, active, start);
+    r.null_fit = fit_null(active, start, r.error_model);
     r.null_chi2 = chi2_of(r.null_fit);
+    if (round == 0) {  // the model as given, judged with the noise of the data
+      double ss = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        d.base_z.push_back((d.base_responses[i] - work[i].value) / work[i].sigma);
+        ss += std::pow(d.base_responses[i] - work[i].value, 2);
+      }
+      d.gap_before_rms = std::sqrt(ss / static_cast<double>(n));
+      d.base_where = localise(work, d.base_z, def.z_flag);
+    }
     std::vector<double> z(r.null_fit.residuals.begin(), r.null_fit.residuals.end());
-    r.where = localise(obs, z, def.z_flag);
+    r.where = localise(work, z, def.z_flag);
     const std::size_t k_null = r.null_fit.n_free;
 
     std::vector<std::size_t> candidates;
@@ -285,14 +340,19 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
       with.insert(candidates[c]);
       CandidateScore s;
       s.effect = L.effects[candidates[c]].name;
-      s.fit = fit_active(cached, obs, L, with, r.null_fit.values, candidates[c]);
+      s.fit = fit_active(cached, work, L, with, r.null_fit.values, def, candidates[c]);
       s.chi2 = chi2_of(s.fit);
       s.extra = s.fit.n_free - k_null;
       s.delta_chi2 = r.null_chi2 - s.chi2;
-      s.p_value = s.delta_chi2 > 0 ? gsl_cdf_chisq_Q(s.delta_chi2, static_cast<double>(s.extra)) : 1.0;
-      s.delta_aicc = aicc(s.chi2, s.fit.n_free, n) - aicc(r.null_chi2, k_null, n);
-      s.delta_bic = (s.chi2 + static_cast<double>(s.fit.n_free) * std::log(static_cast<double>(n))) -
-                    (r.null_chi2 + static_cast<double>(k_null) * std::log(static_cast<double>(n)));
+      if (estimated) {
+        const double dof = static_cast<double>(n) - static_cast<double>(s.fit.n_free);
+        s.F = dof > 0 && s.extra > 0 && s.chi2 > 0 ? (s.delta_chi2 / static_cast<double>(s.extra)) / (s.chi2 / dof) : 0;
+        s.p_value = s.F > 0 ? gsl_cdf_fdist_Q(s.F, static_cast<double>(s.extra), dof) : 1.0;
+      } else {
+        s.p_value = s.delta_chi2 > 0 ? gsl_cdf_chisq_Q(s.delta_chi2, static_cast<double>(s.extra)) : 1.0;
+      }
+      s.delta_aicc = aicc_of(s.chi2, s.fit.n_free) - aicc_of(r.null_chi2, k_null);
+      s.delta_bic = bic_of(s.chi2, s.fit.n_free) - bic_of(r.null_chi2, k_null);
       scores[c] = std::move(s);
     };
     if (def.parallel && candidates.size() > 1) {
@@ -317,12 +377,14 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
     d.rounds.push_back(std::move(r));
     if (done) break;
   }
-  d.final_fit = fit_active(cached, obs, L, active, start);
+  d.final_fit = fit_null(active, start, d.error_model);
+  if (!estimated) d.error_model = d.rounds.back().error_model;
   if (!cached.predict(d.final_fit.values, d.final_responses))
     throw_input_error("", 0, "parameters", "the final model cannot be evaluated");
-  ss = 0;
-  for (std::size_t i = 0; i < n; ++i) ss += std::pow(d.final_responses[i] - obs[i].value, 2);
+  double ss = 0;
+  for (std::size_t i = 0; i < n; ++i) ss += std::pow(d.final_responses[i] - work[i].value, 2);
   d.gap_after_rms = std::sqrt(ss / static_cast<double>(n));
+  for (const auto& o : work) d.sigma.push_back(o.sigma);
   d.evaluations = cached.evaluations();
   d.verdict = d.added.empty()
                   ? "no candidate effect explains the disagreement beyond measurement noise"

@@ -11,9 +11,11 @@
 //     (e.g. sigma3), and its trend with x;
 //  3. fit the null model (the base with its free parameters refitted) and every candidate effect
 //     together with those free base parameters (Ceres, bounds, covariance);
-//  4. score each candidate against the null: chi-square drop, likelihood-ratio p-value
-//     (Bonferroni over the candidates), AICc and BIC; the winner is the significant candidate
-//     with the lowest AICc, or none;
+//  4. score each candidate against the null: with the given sigmas, the chi-square drop and its
+//     likelihood-ratio p-value; with an estimated error model (ErrorModel, refitted on every
+//     null), an F test, whose scale is the candidate's own residual variance; Bonferroni over
+//     the candidates, AICc and BIC; the winner is the significant candidate with the lowest
+//     AICc, or none;
 //  5. add it and refit, reporting the gap per point before and after;
 //  6. repeat with the remaining candidates until none is significant.
 #include <cstddef>
@@ -31,8 +33,26 @@ struct Observation {
   std::string group;   // e.g. tension | ucs | triaxial
   double x = 0;        // ordering coordinate for ranges and trends (e.g. sigma3 [MPa])
   double value = 0;    // measured response
-  double sigma = 0;    // measurement standard deviation, > 0 (see estimate_sigma)
+  double sigma = 0;    // measurement standard deviation, > 0: given, or a start the error model refines
+  bool sigma_given = false;  // from the data (a sd column): kept; else estimated with the model
+  // A row of a kind too rare to estimate its own scatter (one tension test among triaxial ones)
+  // does not inform the error model; its sigma is max(relative, min_relative) |value|.
+  bool informs_error = true;
+  double min_relative = 0;   // [-]
   std::size_t line = 0;
+};
+
+// The measurement error of the observations that do not give theirs: sigma_i^2 = sigma_abs^2 +
+// (relative y_i)^2, estimated by maximum likelihood on the residuals of each null fit (with the
+// degrees-of-freedom correction n / (n - k)), replicates included. Lab scatter is roughly
+// proportional to strength, so one absolute sigma for rows that differ tenfold would call
+// ordinary scatter at high confinement a disagreement.
+struct ErrorModel {
+  bool estimated = false;       // false: every observation gave its sigma (chi-square tests)
+  double sigma_abs = 0;         // [response units]
+  double relative = 0;          // [-]
+  std::size_t n_estimated = 0;  // observations whose sigma it sets
+  std::size_t replicate_groups = 0;  // (group, x) with more than one observation
 };
 
 struct EffectParameter {
@@ -68,6 +88,8 @@ struct DiagnoseDef {
   int max_rounds = 3;
   double z_flag = 2.0;       // |normalised residual| counted as beyond noise
   bool parallel = true;      // fit the candidates of a round concurrently
+  Loss loss = Loss::squared;  // huber/cauchy: an outlier row weighs less (loss_scale in units of sigma)
+  double loss_scale = 2.0;
   std::vector<std::string> candidates;  // effects to consider (names from the catalogue); empty: all
 };
 
@@ -97,7 +119,8 @@ struct CandidateScore {
   double chi2 = 0;
   double delta_chi2 = 0;     // null - candidate (>= 0 is better)
   std::size_t extra = 0;     // parameters added
-  double p_value = 1;        // likelihood-ratio test, chi-square with `extra` dof
+  double p_value = 1;        // known sigmas: likelihood ratio (chi-square, `extra` dof); estimated: F test
+  double F = 0;              // the F statistic when the error model is estimated
   double delta_aicc = 0;     // candidate - null (< 0 is better)
   double delta_bic = 0;
   bool significant = false;
@@ -105,6 +128,7 @@ struct CandidateScore {
 
 struct Round {
   std::vector<std::string> active;        // effects already in the model
+  ErrorModel error_model;                 // as estimated on this round's null fit
   FitResult null_fit;
   double null_chi2 = 0;
   Localisation where;                     // of the null fit's residuals
@@ -123,6 +147,8 @@ struct Diagnosis {
   double gap_before_rms = 0;              // RMS of (prediction - value), base as given [response units]
   double gap_after_rms = 0;               // same, final model
   std::size_t evaluations = 0;            // distinct model evaluations
+  ErrorModel error_model;                 // of the final fit
+  std::vector<double> sigma;              // per observation, as the final tests used it
   std::string verdict;
 };
 
@@ -131,9 +157,9 @@ struct Diagnosis {
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> observations,
                    const DiagnoseDef& def = {});
 
-// Measurement sigma where none is given: pooled standard deviation of replicates (same group and
-// x), else `fallback(value)`. Returns how many observations were estimated from replicates.
-std::size_t estimate_sigma(std::vector<Observation>& observations, double (*fallback)(double value));
+// The error model that best explains residuals e (prediction - value) of the observations whose
+// sigma is not given, after a fit with k free parameters; their sigma is set from it.
+ErrorModel fit_error_model(std::vector<Observation>& observations, std::span<const double> residuals, std::size_t k);
 
 // The model as given: base parameters at their values, every effect absent.
 std::vector<double> given_parameters(const DiscrepancyModel& model);

@@ -29,7 +29,26 @@ nlohmann::json fitted_parameters(const fitting::FitResult& fit) {
   return out;
 }
 
+// An observation with the sigma the diagnosis used (given, or from its estimated error model).
+fitting::Observation as_tested(const HbGsiDiagnosis& r, std::size_t k) {
+  auto o = r.observations[k];
+  if (k < r.diagnosis.sigma.size()) o.sigma = r.diagnosis.sigma[k];
+  return o;
+}
+
 double z(double pred, const fitting::Observation& o) { return (pred - o.value) / o.sigma; }
+
+nlohmann::json error_model_json(const fitting::ErrorModel& m, std::size_t n) {
+  if (!m.estimated) return {{"estimated", false}, {"basis", "every row gives sigma1_sd_MPa"}};
+  return {{"estimated", true},
+          {"form", "sigma_i^2 = sigma_abs^2 + (relative * y_i)^2, maximum likelihood with the model"},
+          {"sigma_abs_MPa", m.sigma_abs},
+          {"relative", m.relative},
+          {"rows_estimated", m.n_estimated},
+          {"rows_given", n - m.n_estimated},
+          {"replicate_groups", m.replicate_groups},
+          {"test", "F test (the scale profiled out), Bonferroni over the candidates, and AICc"}};
+}
 
 }  // namespace
 
@@ -44,6 +63,7 @@ nlohmann::json to_json(const HbGsiDiagnosis& r) {
                          {"delta_chi2", number_or_null(s.delta_chi2)},
                          {"extra_parameters", s.extra},
                          {"p_value", number_or_null(s.p_value)},
+                         {"F", s.F > 0 ? json(s.F) : json(nullptr)},
                          {"delta_aicc", number_or_null(s.delta_aicc)},
                          {"delta_bic", number_or_null(s.delta_bic)},
                          {"significant", s.significant},
@@ -62,7 +82,7 @@ nlohmann::json to_json(const HbGsiDiagnosis& r) {
   }
   json points = json::array();
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
-    const auto& o = r.observations[k];
+    const auto o = as_tested(r, k);
     points.push_back({{"label", o.label}, {"group", o.group}, {"sigma3_MPa", o.x}, {"measured_MPa", o.value},
                       {"sigma_MPa", o.sigma}, {"base_MPa", d.base_responses[k]}, {"base_z", z(d.base_responses[k], o)},
                       {"final_MPa", d.final_responses[k]}, {"final_z", z(d.final_responses[k], o)}, {"line", o.line}});
@@ -84,6 +104,7 @@ nlohmann::json to_json(const HbGsiDiagnosis& r) {
           {"rounds", rounds},
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
           {"points", points},
+          {"error_model", error_model_json(d.error_model, r.observations.size())},
           {"evaluations", d.evaluations},
           {"verdict", d.verdict}};
 }
@@ -93,7 +114,7 @@ std::string disagreement_csv(const HbGsiDiagnosis& r) {
   std::string out = csv_line({"label", "group", "sigma3_MPa", "measured_MPa", "sigma_MPa", "base_MPa", "base_z",
                               "final_MPa", "final_z"});
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
-    const auto& o = r.observations[k];
+    const auto o = as_tested(r, k);
     out += csv_line({o.label, o.group, csv_number(o.x), csv_number(o.value), csv_number(o.sigma),
                      csv_number(d.base_responses[k]), csv_number(z(d.base_responses[k], o)),
                      csv_number(d.final_responses[k]), csv_number(z(d.final_responses[k], o))});
@@ -132,6 +153,13 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
   out += fmt::format("| confined range, sigma3 > {} MPa, n = {} (MPa) | {} | {} (-{:.0f} %) |\n\n",
                      g4(r.confined_threshold_MPa), r.confined_n, g4(r.confined_gap_before_MPa),
                      g4(r.confined_gap_after_MPa), 100 * shrink);
+  const auto& em = d.error_model;
+  out += em.estimated
+             ? fmt::format("Measurement error, estimated with the model (no sigma1_sd_MPa on {} of {} rows): sigma^2 = "
+                           "({} MPa)^2 + ({} sigma1)^2, {} replicate group(s); candidates judged by an F test (its scale "
+                           "profiled out).\n\n",
+                           em.n_estimated, r.observations.size(), g4(em.sigma_abs), g4(em.relative), em.replicate_groups)
+             : std::string("Measurement error: every row gives sigma1_sd_MPa; candidates judged by the likelihood ratio.\n\n");
   out += "## Where the base model disagrees (normalised residuals z = (model - data)/sigma)\n\n";
   for (const auto& g : d.base_where.groups)
     out += fmt::format("- {}: n = {}, mean z = {:+.2f}, rms z = {:.2f}, {} beyond |z| > 2\n", g.group, g.n, g.mean_z,
@@ -145,7 +173,9 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
     const auto& round = d.rounds[k];
     out += fmt::format("## Round {} (model so far: {})\n\n", k + 1,
                        round.active.empty() ? std::string("base") : fmt::format("base + {}", fmt::join(round.active, " + ")));
-    out += "| effect | delta chi2 | extra params | p (LRT) | delta AICc | delta BIC | significant | fitted |\n"
+    out += fmt::format("| effect | delta chi2 | extra params | p ({}) | delta AICc | delta BIC | significant | fitted |\n",
+                       em.estimated ? "F" : "LRT");
+    out += ""
            "|---|---:|---:|---:|---:|---:|:-:|---|\n";
     for (const auto& s : round.ranking) {
       std::string fitted;
@@ -161,14 +191,14 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
   }
   out += "## Per point\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
-    const auto& o = r.observations[k];
+    const auto o = as_tested(r, k);
     out += fmt::format("| {} | {} | {} | {} | {} | {:+.1f} | {} | {:+.1f} |\n", o.label, g4(o.x), g4(o.value),
                        g4(o.sigma), g4(d.base_responses[k]), z(d.base_responses[k], o), g4(d.final_responses[k]),
                        z(d.final_responses[k], o));
   }
   out += "\nTension rows compare uniaxial tensile strengths (sigma3 at sigma1 = 0); the others sigma1. "
-         "An effect is accepted when its likelihood-ratio p-value is below alpha / (number of candidates) and it "
-         "lowers AICc.\n";
+         "An effect is accepted when its p-value (likelihood ratio with given sigmas, F test with the estimated error "
+         "model) is below alpha / (number of candidates) and it lowers AICc.\n";
   return out;
 }
 

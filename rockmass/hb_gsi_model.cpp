@@ -75,7 +75,8 @@ std::vector<fitting::Observation> observations_from(const LabData& intact, const
     o.group = "intact_" + std::string(test_name(p.test));
     o.x = p.sigma3_MPa;
     o.value = p.sigma1_MPa;
-    o.sigma = p.sd_MPa.value_or(0.0);
+    o.sigma_given = p.sd_MPa.has_value();
+    o.sigma = p.sd_MPa.value_or(default_sigma_MPa(o.value));  // given, or where the error model starts
     o.line = p.line;
     o.label = fmt::format("intact {} sigma3={:g}", test_name(p.test), p.sigma3_MPa);
     obs.push_back(std::move(o));
@@ -85,13 +86,19 @@ std::vector<fitting::Observation> observations_from(const LabData& intact, const
     o.group = std::string(test_name(p.test));
     o.x = p.sigma3_MPa;
     o.value = p.test == TestKind::tension ? p.sigma3_MPa : p.sigma1_MPa;
-    o.sigma = p.sd_MPa.value_or(0.0);
+    o.sigma_given = p.sd_MPa.has_value();
+    o.sigma = p.sd_MPa.value_or(default_sigma_MPa(o.value));
+    if (p.test == TestKind::tension) {
+      // One or two tensile strengths cannot estimate their own scatter; lab tension tests scatter
+      // at 10 % or more (Brazilian and direct tests alike).
+      o.informs_error = false;
+      o.min_relative = 0.10;
+    }
     o.line = p.line;
     o.label = p.test == TestKind::tension ? fmt::format("tension sigma_t={:g}", p.sigma3_MPa)
                                           : fmt::format("{} sigma3={:g}", o.group, p.sigma3_MPa);
     obs.push_back(std::move(o));
   }
-  fitting::estimate_sigma(obs, &default_sigma_MPa);
   return obs;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <fmt/format.h>
@@ -22,7 +23,30 @@ TriaxialPoint point(TestKind kind, double s3, double s1, double sd) {
 
 }  // namespace
 
-HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned seed) {
+std::vector<TrialVariant> trial_variants() {
+  std::vector<TrialVariant> v;
+  auto lab = [](std::string name) {
+    TrialVariant t;
+    t.name = std::move(name);
+    t.sd_in_file = false;
+    return t;
+  };
+  v.push_back({});  // known-sigma
+  { auto t = lab("proportional-2%"); t.relative = 0.02; v.push_back(t); }
+  { auto t = lab("proportional-5%"); t.relative = 0.05; v.push_back(t); }
+  { auto t = lab("proportional-10%"); t.relative = 0.10; t.tension_relative = 0.15; v.push_back(t); }
+  { auto t = lab("absolute-2MPa"); t.relative = 0; t.absolute = 2.0; t.tension_relative = 0.1; v.push_back(t); }
+  { auto t = lab("replicates-2.5%"); t.relative = 0.025; t.ucs_replicates = 2; t.confined_replicates = 2; v.push_back(t); }
+  { auto t = lab("few-uneven-levels"); t.min_levels = 4; t.max_levels = 6; t.uneven = true; v.push_back(t); }
+  { auto t = lab("outlier"); t.outlier = true; v.push_back(t); }
+  { auto t = lab("outlier-robust"); t.outlier = true; t.robust = true; v.push_back(t); }
+  { auto t = lab("mix"); t.relative = 0.05; t.absolute = 0.5; t.ucs_replicates = 2; t.confined_replicates = 2;
+    t.min_levels = 4; t.max_levels = 6; t.uneven = true; v.push_back(t); }
+  { auto t = lab("power-curve-3%"); t.wide_effects = true; v.push_back(t); }
+  return v;
+}
+
+HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned seed, const TrialVariant& variant) {
   std::mt19937 rng(seed * 7919u + static_cast<unsigned>(std::hash<std::string>{}(effect) % 1000));
   auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   HiddenEffectCase c;
@@ -35,50 +59,68 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   x[HbGsiModel::gsi] = gsi;
   x[HbGsiModel::interlock_sigma3_t] = 0.1 * sci;
   x[HbGsiModel::tension_fraction] = 1.0;
+  const bool wide = variant.wide_effects;
   if (effect == "interlock") {
     c.parameter = "recovery";
-    x[HbGsiModel::interlock_recovery] = c.value = uniform(0.7, 0.95);
+    x[HbGsiModel::interlock_recovery] = c.value = wide ? uniform(0.02, 0.95) : uniform(0.7, 0.95);
     x[HbGsiModel::interlock_sigma3_t] = uniform(0.02, 0.08) * sci;
   } else if (effect == "disturbance") {
     c.parameter = "D";
-    x[HbGsiModel::disturbance_D] = c.value = uniform(0.75, 1.0);
+    x[HbGsiModel::disturbance_D] = c.value = wide ? uniform(0.02, 1.0) : uniform(0.75, 1.0);
   } else if (effect == "curvature") {
     c.parameter = "delta_a";
-    x[HbGsiModel::curvature_delta_a] = c.value = uniform(0.06, 0.15);
+    x[HbGsiModel::curvature_delta_a] = c.value = wide ? uniform(0.002, 0.15) : uniform(0.06, 0.15);
   } else if (effect == "tension_cutoff") {
     c.parameter = "fraction";
-    x[HbGsiModel::tension_fraction] = c.value = uniform(0.05, 0.4);
+    x[HbGsiModel::tension_fraction] = c.value = wide ? uniform(0.05, 0.98) : uniform(0.05, 0.4);
   }
+  auto sd_of = [&](double v) {
+    if (v < 0) return std::max(variant.tension_relative * std::abs(v), 0.01);
+    return std::max(std::hypot(variant.absolute, variant.relative * v), 0.01);
+  };
   auto noisy = [&](double v) {
-    const double sd = default_sigma_MPa(v);
+    const double sd = sd_of(v);
     return std::pair{v + std::normal_distribution<double>(0, sd)(rng), sd};
   };
+  auto row = [&](TestKind kind, double s3, double s1, double sd) {
+    auto p = point(kind, s3, s1, sd);
+    if (!variant.sd_in_file) p.sd_MPa.reset();
+    return p;
+  };
 
-  // Intact rock: a UCS and five triaxial tests on the intact envelope.
-  c.intact.file = fmt::format("<synthetic intact, seed {}>", seed);
-  for (double r : {0.0, 0.05, 0.1, 0.2, 0.3, 0.5}) {
-    const auto [v, sd] = noisy(sigma1_MPa(intact_rock(sci, mi), r * sci));
-    c.intact.points.push_back(point(r == 0 ? TestKind::ucs : TestKind::triaxial, r * sci, v, sd));
-  }
-  // Rock mass: one tension, one UCS and 6-12 confined tests, sigma3 up to half sigma_ci.
-  c.measured.file = fmt::format("<synthetic {} seed {}>", effect, seed);
-  const int levels = std::uniform_int_distribution<int>(6, 12)(rng);
-  std::vector<fitting::Observation> obs(2 + static_cast<std::size_t>(levels));
-  obs[0].group = "tension";
-  obs[1].group = "ucs";
+  // Intact rock: UCS (replicated as the variant says) and five triaxial tests on the intact envelope.
+  c.intact.file = fmt::format("<synthetic intact, seed {}, {}>", seed, variant.name);
+  for (double r : {0.0, 0.05, 0.1, 0.2, 0.3, 0.5})
+    for (int k = 0; k < (r == 0 ? variant.ucs_replicates : 1); ++k) {
+      const auto [v, sd] = noisy(sigma1_MPa(intact_rock(sci, mi), r * sci));
+      c.intact.points.push_back(row(r == 0 ? TestKind::ucs : TestKind::triaxial, r * sci, v, sd));
+    }
+  // Rock mass: one tension, UCS and the confined levels, sigma3 up to half sigma_ci.
+  c.measured.file = fmt::format("<synthetic {} seed {}, {}>", effect, seed, variant.name);
+  const int levels = std::uniform_int_distribution<int>(variant.min_levels, variant.max_levels)(rng);
+  std::vector<fitting::Observation> obs;
+  obs.push_back({});
+  obs.back().group = "tension";
+  for (int k = 0; k < variant.ucs_replicates; ++k) obs.push_back({}), obs.back().group = "ucs";
+  const std::size_t first_confined = obs.size();
   for (int k = 0; k < levels; ++k) {
-    obs[2 + static_cast<std::size_t>(k)].group = "triaxial";
-    obs[2 + static_cast<std::size_t>(k)].x = sci * (0.02 + 0.48 * (k + uniform(0.2, 0.8)) / levels);
+    const double u = (k + uniform(0.2, 0.8)) / levels;
+    obs.push_back({});
+    obs.back().group = "triaxial";
+    obs.back().x = sci * (0.02 + 0.48 * (variant.uneven ? u * u : u));
   }
+  const int replicated = std::uniform_int_distribution<int>(0, levels - 1)(rng);
+  for (int k = 1; k < variant.confined_replicates; ++k) obs.push_back(obs[first_confined + static_cast<std::size_t>(replicated)]);
   std::vector<double> clean(obs.size());
   truth.predict(obs, x, clean);
-  obs[0].x = clean[0];
+  const std::size_t outlier = variant.outlier ? first_confined + static_cast<std::size_t>(replicated) : obs.size();
   for (std::size_t k = 0; k < obs.size(); ++k) {
-    const auto [v, sd] = noisy(clean[k]);
-    if (k == 0) {
-      c.measured.points.push_back(point(TestKind::tension, std::min(v, -1e-3), 0, sd));
+    auto [v, sd] = noisy(clean[k]);
+    if (k == outlier) v = clean[k] + 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);
+    if (obs[k].group == "tension") {
+      c.measured.points.push_back(row(TestKind::tension, std::min(v, -1e-3), 0, sd));
     } else {
-      c.measured.points.push_back(point(k == 1 ? TestKind::ucs : TestKind::triaxial, obs[k].x, v, sd));
+      c.measured.points.push_back(row(obs[k].group == "ucs" ? TestKind::ucs : TestKind::triaxial, obs[k].x, v, sd));
     }
   }
   return c;
@@ -106,17 +148,23 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
     const double dof = static_cast<double>(s.fit.n - s.fit.n_free);
     out.interval = gsl_cdf_tdist_Pinv(0.975, dof) * out.std_err;
     out.recovered = std::isfinite(out.std_err) && std::abs(out.estimate - c.value) <= out.interval;
+    for (const auto& e : HbGsiModel(100, 10, 70).effects())
+      if (e.name == c.effect)
+        for (const auto& p : e.parameters)
+          if (p.name == c.parameter) out.size_z = std::abs(c.value - p.absent) / out.std_err;
   }
   return out;
 }
 
-HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& def) {
+HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& given, const TrialVariant& variant) {
+  auto def = given;
+  if (variant.robust) def.loss = fitting::Loss::huber;
   HiddenEffectSummary s;
   s.labels = {"none"};
   for (const auto& e : HbGsiModel(100, 10, 70).effects()) s.labels.push_back(e.name);
   for (const auto& truth : s.labels)
     for (unsigned seed = 1; seed <= seeds; ++seed) {
-      const auto o = run_hidden_effect_case(make_hidden_effect_case(truth, seed), def);
+      const auto o = run_hidden_effect_case(make_hidden_effect_case(truth, seed, variant), def);
       ++s.confusion[truth][o.named];
       ++s.trials[truth];
       s.named_right[truth] += o.named_right;
@@ -139,6 +187,28 @@ std::string confusion_markdown(const HiddenEffectSummary& s) {
     const int n = s.trials.count(truth) ? s.trials.at(truth) : 0;
     out += fmt::format(" {}/{} | {} |\n", s.named_right.count(truth) ? s.named_right.at(truth) : 0, n,
                        truth == "none" ? std::string("–") : fmt::format("{}/{}", s.recovered.at(truth), n));
+  }
+  return out;
+}
+
+}  // namespace gbmlab::rockmass
+
+namespace gbmlab::rockmass {
+
+std::string power_markdown(const HiddenEffectSummary& s) {
+  const double edges[] = {0, 1, 2, 3, 5, std::numeric_limits<double>::infinity()};
+  std::string out = "| effect size / its std. error | 0-1 | 1-2 | 2-3 | 3-5 | > 5 |\n|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& truth : s.labels) {
+    if (truth == "none") continue;
+    out += "| " + truth + " |";
+    for (int b = 0; b < 5; ++b) {
+      int n = 0, right = 0;
+      for (const auto& o : s.outcomes)
+        if (o.truth == truth && std::isfinite(o.size_z) && o.size_z >= edges[b] && o.size_z < edges[b + 1])
+          ++n, right += o.named_right;
+      out += n ? fmt::format(" {}/{} |", right, n) : std::string(" – |");
+    }
+    out += "\n";
   }
   return out;
 }

@@ -18,9 +18,28 @@ struct HiddenEffectCase {
   LabData intact, measured;
 };
 
-// Seeded: sigma_ci, m_i, GSI, the effect's value, 6-12 confinement levels and the noise
-// (default_sigma_MPa, the same rule the workflow assumes) are all drawn from the seed.
-HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned seed);
+// How trial files look: the noise, replicates, confinement levels, an outlier, whether the rows
+// give their sd, and the range of effect sizes. "known-sigma" is the original trial: 3 % noise on
+// sigma1 (10 % on sigma_t) that every row states; the others look like lab files, which state none.
+struct TrialVariant {
+  std::string name = "known-sigma";
+  double relative = 0.03;          // noise sd = sqrt(absolute^2 + (relative y)^2) [-]
+  double absolute = 0;             // [MPa]
+  double tension_relative = 0.10;  // of a tensile strength [-]
+  bool sd_in_file = true;          // rows give sigma1_sd_MPa
+  int ucs_replicates = 1;          // UCS rows, intact and rock mass
+  int confined_replicates = 1;     // rows at one confined level of the rock mass
+  int min_levels = 6, max_levels = 12;  // confined rock-mass levels
+  bool uneven = false;             // levels crowded at low confinement
+  bool outlier = false;            // one confined row 6 sd off
+  bool robust = false;             // diagnose with a Huber loss
+  bool wide_effects = false;       // effect sizes from nearly absent to large (the power curve)
+};
+std::vector<TrialVariant> trial_variants();  // every variant the report tables
+
+// Seeded: sigma_ci, m_i, GSI, the effect's value, the confinement levels and the noise are all
+// drawn from the seed; the variant says how.
+HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned seed, const TrialVariant& variant = {});
 
 struct HiddenEffectOutcome {
   std::string truth, named;  // named: first effect added, or "none"
@@ -28,6 +47,7 @@ struct HiddenEffectOutcome {
   bool recovered = false;    // |estimate - value| <= interval
   double estimate = 0, std_err = 0, value = 0;
   double interval = 0;       // half-width of the 95 % interval, t(0.975, n - p) std_err
+  double size_z = 0;         // |value - absent| / std_err: how large the hidden effect was against its own error
 };
 
 HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def = {});
@@ -39,7 +59,10 @@ struct HiddenEffectSummary {
   std::vector<HiddenEffectOutcome> outcomes;
 };
 
-HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& def = {});
+HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& def = {},
+                                             const TrialVariant& variant = {});
 std::string confusion_markdown(const HiddenEffectSummary& summary);
+// Named right against the effect's size in units of its standard error (bins 0-1, 1-2, 2-3, 3-5, > 5).
+std::string power_markdown(const HiddenEffectSummary& summary);
 
 }  // namespace gbmlab::rockmass

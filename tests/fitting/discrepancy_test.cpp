@@ -40,6 +40,7 @@ std::vector<Observation> data(double c, double d, double x0, unsigned seed, doub
     o.x = x;
     o.value = 1 + 2 * x + c * x * x + d * std::max(0.0, x - x0) + e(rng);
     o.sigma = sigma;
+    o.sigma_given = true;
     o.label = "x=" + std::to_string(x);
     obs.push_back(o);
   }
@@ -95,12 +96,57 @@ TEST_CASE("discrepancy: bad requests are refused") {
   CHECK(only_bend.rounds.front().ranking.size() == 1);
 }
 
-TEST_CASE("discrepancy: sigma from replicates where none is given") {
+TEST_CASE("discrepancy: the error model is estimated: proportional scatter as relative, constant as absolute") {
+  std::mt19937 rng(11);
+  auto residuals = [&](double absolute, double relative, std::vector<Observation>& obs) {
+    std::vector<double> e;
+    obs.clear();
+    for (int k = 0; k < 400; ++k) {
+      Observation o;
+      o.group = "g";
+      o.value = 10 + 190.0 * k / 399;  // a tenfold range, as intact and rock-mass rows
+      o.x = k;
+      obs.push_back(o);
+      const double sd = std::sqrt(absolute * absolute + relative * relative * o.value * o.value);
+      e.push_back(std::normal_distribution<double>(0, sd)(rng));
+    }
+    return e;
+  };
   std::vector<Observation> obs;
-  for (double v : {10.0, 10.4, 9.6}) obs.push_back({"a", "g", 1.0, v, 0});
-  obs.push_back({"b", "g", 2.0, 20.0, 0});
-  const auto n = estimate_sigma(obs, [](double) { return 99.0; });
-  CHECK(n == 4);
-  CHECK(obs[0].sigma == doctest::Approx(0.4));
-  CHECK(obs[3].sigma == doctest::Approx(0.4));
+  auto e = residuals(0, 0.05, obs);
+  auto m = fit_error_model(obs, e, 0);
+  CHECK(m.estimated);
+  CHECK(m.n_estimated == 400);
+  CHECK(m.relative == doctest::Approx(0.05).epsilon(0.1));
+  CHECK(m.sigma_abs < 0.5);
+  CHECK(obs.back().sigma == doctest::Approx(0.05 * 200).epsilon(0.1));
+  e = residuals(2.0, 0, obs);
+  m = fit_error_model(obs, e, 0);
+  CHECK(m.sigma_abs == doctest::Approx(2.0).epsilon(0.1));
+  CHECK(m.relative < 0.005);
+  // A given sigma is kept.
+  e = residuals(0, 0.05, obs);
+  obs[0].sigma = 7, obs[0].sigma_given = true;
+  fit_error_model(obs, e, 0);
+  CHECK(obs[0].sigma == 7.0);
+}
+
+TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise gets no effect and a bend is named") {
+  const Toy toy;
+  int false_alarms = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    auto obs = data(0, 0, 5, seed);
+    for (auto& o : obs) o.sigma_given = false, o.sigma = 1.0;  // a wrong start: the model must find 0.1
+    const auto d = diagnose(toy, obs);
+    false_alarms += !d.added.empty();
+    CHECK(d.error_model.estimated);
+  }
+  CHECK(false_alarms <= 2);
+  auto obs = data(0.05, 0, 5, 1);
+  for (auto& o : obs) o.sigma_given = false, o.sigma = 1.0;
+  const auto d = diagnose(toy, obs);
+  REQUIRE_FALSE(d.added.empty());
+  CHECK(d.added.front() == "bend");
+  CHECK(d.rounds.front().ranking.front().F > 0);
+  CHECK(d.error_model.sigma_abs == doctest::Approx(0.1).epsilon(0.35));
 }
