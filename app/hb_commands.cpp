@@ -93,7 +93,7 @@ void run_params(const ParamsOptions& o) {
 
 // ---------------------------------------------------------------- hb fit
 struct FitOptions {
-  std::string file, mode = "intact", tension = "include";
+  std::string file, mode = "intact", tension = "include", criterion = "hoek-brown";
   LossOptions loss;
   std::optional<double> sigma_ci_MPa, m_i;
   double D = 0, a = 0.5;
@@ -115,8 +115,18 @@ void run_fit(const FitOptions& o) {
   json out{{"file", o.file}, {"mode", o.mode}, {"objective", "least squares on sigma1"}, {"loss", o.loss.loss}};
   FitResult fit;
   std::string text;
+  if (o.criterion == "zhang-zhu" && o.mode != "intact")
+    throw_input_error("", 0, "--criterion", "zhang-zhu fits the intact constants: use it with --mode intact");
+  out["criterion"] = o.criterion;
   if (o.mode == "intact") {
-    fit = fit_intact(data.points, def, o.file);
+    if (o.criterion == "zhang-zhu") {
+      std::vector<TriaxialPoint> rows = data.points;
+      rows.insert(rows.end(), data.true_triaxial.begin(), data.true_triaxial.end());
+      fit = fit_intact_zhang_zhu(rows, def, o.file);
+      out["true_triaxial_rows_fitted"] = data.true_triaxial.size();
+    } else {
+      fit = fit_intact(data.points, def, o.file);
+    }
     out["sigma_ci_MPa"] = value_err(fit.value("sigma_ci_MPa"), fit.error("sigma_ci_MPa"));
     out["m_i"] = value_err(fit.value("m_i"), fit.error("m_i"));
     text = fmt::format("  sigma_ci     {:.6g} ± {:.3g} MPa\n  m_i          {:.6g} ± {:.3g}\n", fit.value("sigma_ci_MPa"),
@@ -180,7 +190,7 @@ void run_fit(const FitOptions& o) {
     print(fmt::format("Hoek-Brown fit ({}) to {}: n = {}, least squares on sigma1, loss {}\n{}"
                       "  rms          {:.4g} MPa\n  r2           {:.6g}\n  converged    {}{}",
                       o.mode, o.file, fit.n, o.loss.loss, text, fit.rms, fit.r2, fit.converged ? "yes" : "no",
-                      data.true_triaxial_excluded
+                      data.true_triaxial_excluded && o.criterion != "zhang-zhu"
                           ? fmt::format("\n  ({} true-triaxial rows with sigma2 != sigma3 were set aside)",
                                         data.true_triaxial_excluded)
                           : std::string()));
@@ -262,6 +272,11 @@ void add_hb_commands(CLI::App& app) {
       ->check(CLI::IsMember({"include", "exclude"}))
       ->capture_default_str();
   add_loss_options(f, fit->loss, "for the fit");
+  f->add_option("--criterion", fit->criterion,
+                "hoek-brown (conventional rows; true-triaxial rows set aside) or zhang-zhu (3D Hoek-Brown, Zhang & Zhu 2007: "
+                "every row, sigma2 included; --mode intact)")
+      ->check(CLI::IsMember({"hoek-brown", "zhang-zhu"}))
+      ->capture_default_str();
   f->add_flag("--json", fit->as_json, "print JSON");
   f->footer("The objective is least squares on sigma1 at the measured sigma3.\n"
             "Example: gbmlab hb fit data/lab/zigong_sandstone.csv --loss huber --json");

@@ -174,19 +174,26 @@ Localisation localise(std::span<const Observation> obs, std::span<const double> 
       k = end;
     }
   }
-  // Trend of z with x (all observations).
-  const double n = static_cast<double>(obs.size());
-  double mx = 0, mz = 0;
-  for (std::size_t i = 0; i < obs.size(); ++i) mx += obs[i].x / n, mz += z[i] / n;
-  double sxx = 0, sxz = 0;
-  for (std::size_t i = 0; i < obs.size(); ++i) sxx += (obs[i].x - mx) * (obs[i].x - mx), sxz += (obs[i].x - mx) * (z[i] - mz);
-  if (sxx > 0 && obs.size() > 2) {
-    L.trend_slope = sxz / sxx;
+  // Trends of z with x and with x2 (all observations), least squares with their t statistics.
+  auto trend = [&](auto coordinate, double& slope, double& t) {
+    const double n = static_cast<double>(obs.size());
+    double mx = 0, mz = 0;
+    for (std::size_t i = 0; i < obs.size(); ++i) mx += coordinate(obs[i]) / n, mz += z[i] / n;
+    double sxx = 0, sxz = 0;
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const double d = coordinate(obs[i]) - mx;
+      sxx += d * d, sxz += d * (z[i] - mz);
+    }
+    if (!(sxx > 0) || obs.size() <= 2) return;
+    slope = sxz / sxx;
     double rss = 0;
-    for (std::size_t i = 0; i < obs.size(); ++i) rss += std::pow(z[i] - mz - L.trend_slope * (obs[i].x - mx), 2);
+    for (std::size_t i = 0; i < obs.size(); ++i) rss += std::pow(z[i] - mz - slope * (coordinate(obs[i]) - mx), 2);
     const double se = std::sqrt(rss / (n - 2) / sxx);
-    L.trend_t = se > 0 ? L.trend_slope / se : 0;
-  }
+    t = se > 0 ? slope / se : 0;
+  };
+  trend([](const Observation& o) { return o.x; }, L.trend_slope, L.trend_t);
+  L.has_x2 = std::any_of(obs.begin(), obs.end(), [](const Observation& o) { return o.x2 != 0; });
+  if (L.has_x2) trend([](const Observation& o) { return o.x2; }, L.trend2_slope, L.trend2_t);
   return L;
 }
 
@@ -196,7 +203,7 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
   std::map<std::pair<std::string, double>, int> seen;
   std::size_t others = 0;  // estimated, but not informing the fit
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    if (++seen[{obs[i].group, obs[i].x}] == 2) ++m.replicate_groups;
+    if (++seen[{obs[i].group + "|" + std::to_string(obs[i].x2), obs[i].x}] == 2) ++m.replicate_groups;
     if (obs[i].sigma_given) continue;
     if (obs[i].informs_error) idx.push_back(i);
     else ++others;

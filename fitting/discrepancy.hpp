@@ -32,6 +32,7 @@ struct Observation {
   std::string label;   // for tables, e.g. "triaxial sigma3=10"
   std::string group;   // e.g. tension | ucs | triaxial
   double x = 0;        // ordering coordinate for ranges and trends (e.g. sigma3 [MPa])
+  double x2 = 0;       // a second one (e.g. sigma2 - sigma3 of a true-triaxial row [MPa]); 0 when none
   double value = 0;    // measured response
   double sigma = 0;    // measurement standard deviation, > 0: given, or a start the error model refines
   bool sigma_given = false;  // from the data (a sd column): kept; else estimated with the model
@@ -111,6 +112,8 @@ struct Localisation {
   std::vector<RangeDisagreement> ranges;  // contiguous runs of same-sign |z| > z_flag
   double trend_slope = 0;                 // d z / d x, least squares
   double trend_t = 0;                     // its t statistic
+  bool has_x2 = false;                    // some observation has a second coordinate
+  double trend2_slope = 0, trend2_t = 0;  // d z / d x2 and its t, over the observations with x2 != 0 or in their groups
 };
 
 struct CandidateScore {

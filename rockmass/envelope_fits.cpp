@@ -10,6 +10,7 @@
 
 #include "common/error.hpp"
 #include "fitting/minimize.hpp"
+#include "rockmass/hoek_brown_3d.hpp"
 
 namespace gbmlab::rockmass {
 namespace {
@@ -94,6 +95,32 @@ FitResult fit_intact(std::span<const TriaxialPoint> points, const FitDef& def, s
                                   return sigma1_MPa(intact_rock(v[0], v[1]), s3);
                                 });
   return fitting::least_squares(problem, def);
+}
+
+FitResult fit_intact_zhang_zhu(std::span<const TriaxialPoint> points, const FitDef& def, std::string_view source) {
+  require_points(points, 2, source, "the intact 3D Hoek-Brown (Zhang-Zhu) fit");
+  std::vector<TriaxialPoint> conventional;
+  for (const auto& p : points)
+    if (!p.sigma2_MPa) conventional.push_back(p);
+  // Start from the conventional fit where there are enough conventional rows.
+  double sigma_ci = 0, m_i = 10;
+  for (const auto& p : points) sigma_ci = std::max(sigma_ci, 0.5 * (p.sigma1_MPa - p.sigma3_MPa));
+  if (conventional.size() >= 3)
+    if (const auto c = fit_intact(conventional, {}, source); c.converged) sigma_ci = c.value("sigma_ci_MPa"), m_i = c.value("m_i");
+  LeastSquaresProblem p;
+  p.parameters = {{"sigma_ci_MPa", sigma_ci, 1e-6, 1e6}, {"m_i", m_i, 1e-6, 1e3}};
+  p.n_residuals = points.size();
+  for (const auto& pt : points) p.observed.push_back(pt.sigma1_MPa);
+  p.residuals = [points](std::span<const double> x, std::span<double> r) {
+    const auto hb = intact_rock(x[0], x[1]);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const auto& q = points[k];
+      r[k] = sigma1_zhang_zhu_row_MPa(hb, q.sigma1_MPa, q.sigma2_MPa.value_or(q.sigma3_MPa), q.sigma3_MPa) - q.sigma1_MPa;
+      if (!std::isfinite(r[k])) return false;
+    }
+    return true;
+  };
+  return fitting::least_squares(p, def);
 }
 
 HoekBrown intact_from_fit(const FitResult& fit) {

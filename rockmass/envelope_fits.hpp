@@ -22,6 +22,10 @@ using fitting::FitResult;
 FitResult fit_intact(std::span<const TriaxialPoint> points, const FitDef& def = {}, std::string_view source = "");
 HoekBrown intact_from_fit(const FitResult& fit);
 
+// The same two constants with the 3D criterion (Zhang & Zhu 2007, hoek_brown_3d.hpp) over
+// conventional and true-triaxial rows together (a row's sigma2 is sigma3 when it has none).
+FitResult fit_intact_zhang_zhu(std::span<const TriaxialPoint> points, const FitDef& def = {}, std::string_view source = "");
+
 // Rock mass through GSI: "gsi" free in [0, 100]; m_b, s, a follow it with def's m_i, D, C_m, C_s.
 FitResult fit_gsi(std::span<const TriaxialPoint> points, double sigma_ci_MPa, const GsiDef& gsi_def,
                   const FitDef& def = {}, std::string_view source = "");

@@ -19,6 +19,9 @@
 //   disturbance     blast or relaxation damage: D > 0 lowers m_b and s (Hoek et al. 2002). D (0).
 //   curvature       the exponent a departs from its GSI value: a = a(GSI) + delta_a. delta_a (0).
 //   tension_cutoff  tensile strength below the envelope's: sigma_t = fraction x HB value. fraction (1).
+//   intermediate_stress  sigma2 strengthens: true-triaxial rows follow (1 - w) HB(sigma3) +
+//                   w Zhang-Zhu(sigma2, sigma3) (hoek_brown_3d.hpp), with the rock mass's m_b, s,
+//                   a; w = 1 is the 3D criterion. weight (0). Conventional rows are unchanged.
 #include <vector>
 
 #include "fitting/discrepancy.hpp"
@@ -48,6 +51,7 @@ public:
     disturbance_D,
     curvature_delta_a,
     tension_fraction,
+    intermediate_weight,
     count
   };
 
@@ -58,7 +62,8 @@ private:
 // Lab rows as observations: the intact file's compression rows (groups intact_ucs,
 // intact_triaxial; its tension rows are left out, see DegradationDef::intact_tension) and every
 // measured row. sigma: the row's own standard deviation when the file gives one (column
-// sigma1_sd_MPa), else pooled replicates, else the default lab repeatability default_sigma_MPa.
+// sigma1_sd_MPa), else the error model estimated with the fit (fitting::ErrorModel), starting
+// from default_sigma_MPa. True-triaxial rows are observations too: x = sigma3, x2 = sigma2 - sigma3.
 std::vector<fitting::Observation> observations_from(const LabData& intact, const LabData& measured);
 bool is_intact(const fitting::Observation& o);
 double default_sigma_MPa(double value);  // 3 % of sigma1 (>= 0.5 MPa); tension 10 % (>= 0.01 MPa)

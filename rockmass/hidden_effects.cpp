@@ -6,6 +6,8 @@
 #include <random>
 
 #include <fmt/format.h>
+
+#include "common/error.hpp"
 #include <gsl/gsl_cdf.h>
 
 namespace gbmlab::rockmass {
@@ -42,6 +44,7 @@ std::vector<TrialVariant> trial_variants() {
   { auto t = lab("outlier-robust"); t.outlier = true; t.robust = true; v.push_back(t); }
   { auto t = lab("mix"); t.relative = 0.05; t.absolute = 0.5; t.ucs_replicates = 2; t.confined_replicates = 2;
     t.min_levels = 4; t.max_levels = 6; t.uneven = true; v.push_back(t); }
+  { auto t = lab("true-triaxial-3%"); t.true_triaxial = true; v.push_back(t); }
   { auto t = lab("power-curve-3%"); t.wide_effects = true; v.push_back(t); }
   return v;
 }
@@ -73,7 +76,11 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   } else if (effect == "tension_cutoff") {
     c.parameter = "fraction";
     x[HbGsiModel::tension_fraction] = c.value = wide ? uniform(0.05, 0.98) : uniform(0.05, 0.4);
+  } else if (effect == "intermediate_stress") {
+    c.parameter = "weight";
+    x[HbGsiModel::intermediate_weight] = c.value = wide ? uniform(0.02, 1.0) : uniform(0.5, 1.0);
   }
+  const bool polyaxial = variant.true_triaxial || effect == "intermediate_stress";
   auto sd_of = [&](double v) {
     if (v < 0) return std::max(variant.tension_relative * std::abs(v), 0.01);
     return std::max(std::hypot(variant.absolute, variant.relative * v), 0.01);
@@ -112,15 +119,26 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   const int replicated = std::uniform_int_distribution<int>(0, levels - 1)(rng);
   for (int k = 1; k < variant.confined_replicates; ++k) obs.push_back(obs[first_confined + static_cast<std::size_t>(replicated)]);
   std::vector<double> clean(obs.size());
+  if (polyaxial) {  // every other confined row gets sigma2 = sigma3 + b (sigma1 - sigma3) of the conventional strength
+    truth.predict(obs, x, clean);
+    for (std::size_t k = first_confined; k < obs.size(); k += 2) obs[k].x2 = uniform(0.1, 0.6) * (clean[k] - obs[k].x);
+  }
   truth.predict(obs, x, clean);
   const std::size_t outlier = variant.outlier ? first_confined + static_cast<std::size_t>(replicated) : obs.size();
   for (std::size_t k = 0; k < obs.size(); ++k) {
     auto [v, sd] = noisy(clean[k]);
+    if (clean[k] > 0) v = std::max(v, 0.2 * clean[k]);  // no lab file holds a strength that noise made vanish
     if (k == outlier) v = clean[k] + 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);
     if (obs[k].group == "tension") {
       c.measured.points.push_back(row(TestKind::tension, std::min(v, -1e-3), 0, sd));
     } else {
-      c.measured.points.push_back(row(obs[k].group == "ucs" ? TestKind::ucs : TestKind::triaxial, obs[k].x, v, sd));
+      auto r = row(obs[k].group == "ucs" ? TestKind::ucs : TestKind::triaxial, obs[k].x, v, sd);
+      if (obs[k].x2 > 0) {
+        r.sigma2_MPa = obs[k].x + obs[k].x2;
+        c.measured.true_triaxial.push_back(r);
+      } else {
+        c.measured.points.push_back(r);
+      }
     }
   }
   return c;
@@ -164,7 +182,12 @@ HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::Diag
   for (const auto& e : HbGsiModel(100, 10, 70).effects()) s.labels.push_back(e.name);
   for (const auto& truth : s.labels)
     for (unsigned seed = 1; seed <= seeds; ++seed) {
-      const auto o = run_hidden_effect_case(make_hidden_effect_case(truth, seed, variant), def);
+      HiddenEffectOutcome o;
+      try {
+        o = run_hidden_effect_case(make_hidden_effect_case(truth, seed, variant), def);
+      } catch (const InputError&) {  // a file the workflow refuses (e.g. no GSI matches its UCS): counted as such
+        o.truth = truth, o.named = "refused";
+      }
       ++s.confusion[truth][o.named];
       ++s.trials[truth];
       s.named_right[truth] += o.named_right;
@@ -175,15 +198,21 @@ HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::Diag
 }
 
 std::string confusion_markdown(const HiddenEffectSummary& s) {
+  auto columns = s.labels;  // and "refused" when the workflow refused some files (not a false alarm, not a miss)
+  for (const auto& o : s.outcomes)
+    if (o.named == "refused") {
+      columns.push_back("refused");
+      break;
+    }
   std::string out = "| hidden \\ named |";
-  for (const auto& l : s.labels) out += " " + l + " |";
+  for (const auto& l : columns) out += " " + l + " |";
   out += " named right | parameter in its 95 % interval |\n|---|";
-  for (std::size_t k = 0; k < s.labels.size(); ++k) out += "---:|";
+  for (std::size_t k = 0; k < columns.size(); ++k) out += "---:|";
   out += "---:|---:|\n";
   for (const auto& truth : s.labels) {
     out += "| " + truth + " |";
     const auto& row = s.confusion.count(truth) ? s.confusion.at(truth) : std::map<std::string, int>{};
-    for (const auto& named : s.labels) out += fmt::format(" {} |", row.count(named) ? row.at(named) : 0);
+    for (const auto& named : columns) out += fmt::format(" {} |", row.count(named) ? row.at(named) : 0);
     const int n = s.trials.count(truth) ? s.trials.at(truth) : 0;
     out += fmt::format(" {}/{} | {} |\n", s.named_right.count(truth) ? s.named_right.at(truth) : 0, n,
                        truth == "none" ? std::string("–") : fmt::format("{}/{}", s.recovered.at(truth), n));

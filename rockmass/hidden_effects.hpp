@@ -34,6 +34,7 @@ struct TrialVariant {
   bool outlier = false;            // one confined row 6 sd off
   bool robust = false;             // diagnose with a Huber loss
   bool wide_effects = false;       // effect sizes from nearly absent to large (the power curve)
+  bool true_triaxial = false;      // half the confined rows with sigma2 > sigma3 (always for intermediate_stress)
 };
 std::vector<TrialVariant> trial_variants();  // every variant the report tables
 

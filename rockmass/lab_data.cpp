@@ -32,9 +32,11 @@ LabData from_table(const CsvTable& table) {
     // No rock, intact or confined, reaches 100 GPa: such a number is a typo or a unit slip.
     for (auto [value, column] : {std::pair{p.sigma3_MPa, c3}, std::pair{p.sigma1_MPa, c1}})
       if (std::abs(value) > kMaxStress_MPa) table.fail(row, column, fmt::format("|{}| MPa is beyond any rock (limit {} MPa); a unit slip?", value, kMaxStress_MPa));
-    if (c2 && table.number(row, *c2) != p.sigma3_MPa) {
-      ++data.true_triaxial_excluded;
-      continue;
+    if (c2) {
+      const double s2 = table.number(row, *c2);
+      if (s2 < p.sigma3_MPa) table.fail(row, *c2, fmt::format("sigma2 ({}) below sigma3 ({}): the principal stresses are sigma1 >= sigma2 >= sigma3", s2, p.sigma3_MPa));
+      if (s2 > p.sigma1_MPa) table.fail(row, *c2, fmt::format("sigma2 ({}) above sigma1 ({}): the principal stresses are sigma1 >= sigma2 >= sigma3", s2, p.sigma1_MPa));
+      if (s2 != p.sigma3_MPa) p.sigma2_MPa = s2;
     }
     if (c_test) {
       const auto& name = table.text(row, *c_test);
@@ -72,9 +74,16 @@ LabData from_table(const CsvTable& table) {
       p.sd_MPa = table.optional_number(row, *c_sd);
       if (p.sd_MPa && !(*p.sd_MPa > 0)) table.fail(row, *c_sd, "a standard deviation must be positive");
     }
-    data.points.push_back(std::move(p));
+    if (p.sigma2_MPa) {
+      if (p.test != TestKind::triaxial && p.test != TestKind::ucs)
+        table.fail(row, *c2, "a tension row has no intermediate stress");
+      data.true_triaxial.push_back(std::move(p));
+    } else {
+      data.points.push_back(std::move(p));
+    }
   }
-  if (data.points.empty()) throw_input_error(data.file, 0, "", "no usable rows");
+  data.true_triaxial_excluded = data.true_triaxial.size();
+  if (data.points.empty() && data.true_triaxial.empty()) throw_input_error(data.file, 0, "", "no usable rows");
   return data;
 }
 

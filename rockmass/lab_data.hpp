@@ -10,8 +10,9 @@
 // measurement standard deviation (of sigma1, or of sigma3 = -sigma_t for a tension row); a
 // suite of simulated tests writes it. Without a `test` column the kind is inferred
 // (sigma1 = 0 and sigma3 < 0: tension; sigma3 = 0: ucs; else triaxial). A `sigma2_MPa` column
-// marks true-triaxial rows (sigma2 != sigma3); those are set aside, since Hoek-Brown ignores
-// sigma2. Leading '#' lines are kept as provenance.
+// marks true-triaxial rows (sigma2 != sigma3, sigma3 <= sigma2 <= sigma1): they are kept apart
+// (LabData::true_triaxial), since the conventional Hoek-Brown analyses ignore sigma2; the 3D
+// criterion (hoek_brown_3d.hpp) and the diagnosis read them. Leading '#' lines are provenance.
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -30,6 +31,7 @@ struct TriaxialPoint {
   double sigma1_MPa = 0;  // peak axial stress; 0 for a tension test
   std::optional<double> E_GPa;
   std::optional<double> sd_MPa;  // standard deviation of the measured value, when the file gives one
+  std::optional<double> sigma2_MPa;  // intermediate principal stress of a true-triaxial row
   std::string basis;      // e.g. reported | reconstructed | simulated
   std::size_t line = 0;   // line in the source file (0 when not from a file)
 };
@@ -37,13 +39,15 @@ struct TriaxialPoint {
 struct LabData {
   std::string file;
   std::vector<std::string> provenance;  // the '#' header lines
-  std::vector<TriaxialPoint> points;    // in file order
-  std::size_t true_triaxial_excluded = 0;
+  std::vector<TriaxialPoint> points;        // conventional rows (sigma2 = sigma3), in file order
+  std::vector<TriaxialPoint> true_triaxial; // sigma2 != sigma3, in file order
+  std::size_t true_triaxial_excluded = 0;   // = true_triaxial.size(): what a conventional analysis sets aside
 };
 
 // Reads and checks a lab CSV. Throws InputError naming file, line and column for: missing columns,
 // non-numeric or non-finite cells, unknown test names, sigma1 < sigma3, negative sigma3 outside a
-// tension row, a tension row with sigma1 != 0, non-positive E, or no usable rows.
+// tension row, a tension row with sigma1 != 0, sigma2 outside [sigma3, sigma1], a non-positive
+// E or sd, or no rows at all.
 LabData read_lab_csv(const std::filesystem::path& path);
 LabData parse_lab_csv(std::string_view text, std::string label);
 

@@ -3,7 +3,7 @@ gbmlab_add_test(fitting SOURCES fitting/least_squares_test.cpp fitting/roots_tes
 gbmlab_add_test(rockmass SOURCES
   rockmass/hoek_brown_test.cpp rockmass/reference_test.cpp rockmass/paper_numbers_test.cpp
   rockmass/mohr_coulomb_test.cpp rockmass/patton_test.cpp rockmass/lab_data_test.cpp
-  rockmass/envelope_fits_test.cpp rockmass/degradation_test.cpp rockmass/diagnose_test.cpp
+  rockmass/envelope_fits_test.cpp rockmass/degradation_test.cpp rockmass/diagnose_test.cpp rockmass/hoek_brown_3d_test.cpp
   LABELS physics)
 gbmlab_add_test(reports SOURCES reports/degradation_report_test.cpp reports/dem_table3_test.cpp)
 # The CLI end to end: runs the built gbmlab binary as a user would.
