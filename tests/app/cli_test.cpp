@@ -152,8 +152,9 @@ TEST_CASE("cli: diagnose names the effects as JSON, and refuses unknown models a
   const auto effect = gbmlab("diagnose " + data + " --effects interlock,wobble");
   CHECK(effect.code == 1);
   CHECK(effect.out.find("unknown effect 'wobble'") != std::string::npos);
-  const auto only = nlohmann::json::parse(gbmlab("diagnose " + data + " --effects interlock --json").out);
-  CHECK(only["effect"] == "interlock");
+  const auto only = nlohmann::json::parse(gbmlab("diagnose " + data + " --effects tension_cutoff --json").out);
+  CHECK(only["effect"] == "tension_cutoff");
+  CHECK(only["ranking"].size() == 1);
 }
 
 TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose read unchanged") {

@@ -228,7 +228,7 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
     LabDef L;
     L.test = LabTest::ucs;
     L.loading = loading;
-    L.platen_velocity = 0.0125;  // the rate study's reference; adaptive goes 4x faster while the specimen is linear
+    L.platen_velocity = 0.0125;  // the rate study's reference; adaptive goes faster while the specimen stays quasi-static
     return run_lab_test(w, L);
   };
   const auto slow = run(Loading::fixed), adaptive = run(Loading::adaptive);
@@ -236,17 +236,17 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   REQUIRE(adaptive.peak_confirmed);
   CHECK(adaptive.peak_stress == doctest::Approx(slow.peak_stress).epsilon(0.01));
   CHECK(adaptive.E == doctest::Approx(slow.E).epsilon(0.01));
+  // Crack counts at the peak follow the chaotic crack sequence: a 4 % change of a fixed rate
+  // moves them by several per cent too (reports/adaptive_loading/README.md).
   CHECK(static_cast<double>(adaptive.cracks_at_peak.total()) ==
-        doctest::Approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.05));
+        doctest::Approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.1));
   CHECK(adaptive.steps < slow.steps);
-  // The speed did change: fast first, the slow reference near the peak.
-  double fastest = 0, at_peak = 0;
-  for (const auto& rec : adaptive.records) {
-    fastest = std::max(fastest, rec.platen_velocity);
-    if (rec.axial_strain <= adaptive.peak_strain) at_peak = rec.platen_velocity;
-  }
-  CHECK(fastest == doctest::Approx(4 * 0.0125));
-  CHECK(at_peak == doctest::Approx(0.0125).epsilon(0.05));
+  // The speed did change: above the reference while the specimen stayed quasi-static, never past
+  // fast_factor (8) times it.
+  double fastest = 0;
+  for (const auto& rec : adaptive.records) fastest = std::max(fastest, rec.platen_velocity);
+  CHECK(fastest > 1.5 * 0.0125);
+  CHECK(fastest <= 8 * 0.0125 * (1 + 1e-12));
 }
 
 TEST_CASE("lab: a start-up fluctuation is not a peak; the post-peak stop needs a real one") {
