@@ -123,6 +123,7 @@ void validate(const LabDef& def) {
   if (def.stop_fraction) require_range(*def.stop_fraction, 0, 1, "stop_fraction");
   if (def.record_every < 1) throw_input_error("", 0, "record_every", "must be at least 1, got {}", def.record_every);
   if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
+  if (def.stop_records < 1) throw_input_error("", 0, "stop_records", "must be at least 1, got {}", def.stop_records);
 }
 
 // Stage 1: platens or grips, lateral servo walls, real inertia and the automatic timestep.
@@ -217,6 +218,7 @@ struct LabState {
   double pulled = 0, v = 0, peak = 0, sigma3_sum = 0;
   std::uint64_t sigma3_n = 0, events0 = 0;
   bool past_peak = false;
+  int below = 0;                     // records in a row below the stop fraction
   PlatenSpeed speed;
   LabResult r;
 };
@@ -228,7 +230,7 @@ void state_fields(Archive& a, S& st) {
   a(g.box), a(g.W0), a(g.H0), a(g.t), a(g.band), a(g.y_mid), a(g.bottom), a(g.top), a(g.grip_low), a(g.grip_high), a(g.lateral);
   a(st.servo_all), a(st.iso_k), a(st.within);
   a(st.loading_started), a(st.load0), a(st.t_load0), a(st.H_ref), a(st.W_ref), a(st.L_grip);
-  a(st.pulled), a(st.v), a(st.peak), a(st.sigma3_sum), a(st.sigma3_n), a(st.events0), a(st.past_peak);
+  a(st.pulled), a(st.v), a(st.peak), a(st.sigma3_sum), a(st.sigma3_n), a(st.events0), a(st.past_peak), a(st.below);
   a(st.speed.first), a(st.speed.from), a(st.speed.to), a(st.speed.decided), a(st.speed.ratios);
   auto& r = st.r;
   a(r.records), a(r.peak_strain), a(r.cracks_at_peak), a(r.sigma3_worst_error), a(r.interrupted);
@@ -404,8 +406,9 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       mon.progress({rec.step, rec.axial_strain, rec.axial_stress, st.peak, st.wall_seconds_before + secs,
                     rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
     }
-    if (st.past_peak && strength < stop_fraction * st.peak) {
-      r.stop_reason = fmt::format("post-peak: strength fell below {} of the peak", stop_fraction);
+    st.below = st.past_peak && strength < stop_fraction * st.peak ? st.below + 1 : 0;
+    if (st.below >= def.stop_records) {
+      r.stop_reason = fmt::format("post-peak: strength below {} of the peak for {} records", stop_fraction, def.stop_records);
       break;
     }
     if (std::abs(rec.axial_strain) >= def.strain_limit) {

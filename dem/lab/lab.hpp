@@ -55,6 +55,7 @@ struct LabDef {
   // a start-up fluctuation is not a peak), stop below stop_fraction x peak
   std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
   double post_peak_drop = 0.98;       // [-]
+  int stop_records = 5;               // ... for this many records in a row: a slip burst that recovers is not failure
   int record_every = 200;             // steps between records
   // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]

@@ -1,7 +1,11 @@
 // Golden values (Box2D's EXPECTED_HASH practice): a breaking bonded scene and small grain-based
 // lab tests, with their final state hash and their results written as literals. A refactor must
 // keep every one of them bit-identical; a change that must move them is its own commit that says
-// why (and updates this file).
+// why (and updates this file). The lab tests run fixed loading at 0.025 m/s, the settings the
+// values were pinned with.
+// Moved once, on purpose: the post-peak stop now needs 5 records in a row below the stop fraction
+// (a granulated specimen at 35 MPa stopped on a slip burst at 6.9 MPa): each test runs 800 steps
+// longer; peak, E, nu and the cracks at the peak are the same bits.
 #include <doctest/doctest.h>
 
 #include <cstdio>
@@ -65,14 +69,14 @@ TEST_CASE("golden: a small grain-based UCS test of the intact marble keeps its h
   std::uint64_t hash = 0;
   const auto r = lab_run("marble_intact.toml", LabTest::ucs, 0, 7, hash);
   print_golden("intact ucs", hash, &r);
-  CHECK(hash == 0x3bc9c19c0529145cull);
+  CHECK(hash == 0xe0e50543855b7ba6ull);
   CHECK(r.peak_stress == 128199281.71320553);
   CHECK(r.E == 60032019674.00248);
   CHECK(r.nu == 0.41049518480350256);
-  CHECK(r.steps == 48000);
-  CHECK(r.cracks.inter_tensile == 47);
+  CHECK(r.steps == 48800);
+  CHECK(r.cracks.inter_tensile == 48);
   CHECK(r.cracks.inter_shear == 24);
-  CHECK(r.cracks.intra_tensile == 9);
+  CHECK(r.cracks.intra_tensile == 11);
   CHECK(r.cracks.intra_shear == 0);
   CHECK(r.cracks_at_peak.total() == 52);
 }
@@ -81,14 +85,14 @@ TEST_CASE("golden: a small biaxial test of the granulated marble keeps its hash,
   std::uint64_t hash = 0;
   const auto r = lab_run("marble_granulated.toml", LabTest::biaxial, 5e6, 7, hash);
   print_golden("granulated biaxial 5 MPa", hash, &r);
-  CHECK(hash == 0x4359afabfbf9d4f2ull);
+  CHECK(hash == 0xa42989ce6914535dull);
   CHECK(r.peak_stress == 117268903.27226219);
   CHECK(r.E == 15200479759.121618);
   CHECK(r.nu == 0.35448172506693354);
-  CHECK(r.steps == 156434);
+  CHECK(r.steps == 157234);
   CHECK(r.cracks.inter_tensile == 0);
-  CHECK(r.cracks.inter_shear == 45);
-  CHECK(r.cracks.intra_tensile == 21);
+  CHECK(r.cracks.inter_shear == 49);
+  CHECK(r.cracks.intra_tensile == 24);
   CHECK(r.cracks.intra_shear == 0);
   CHECK(r.cracks_at_peak.total() == 53);
 }
