@@ -99,8 +99,8 @@ void run_specimen(const SpecimenOptions& o) {
 
 // How a test loads and when it stops: the same for one test and for every test of a suite.
 struct LoadingOptions {
-  std::string loading = "fixed";
-  double platen_velocity = 0.025, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
+  std::string loading = "adaptive";
+  double platen_velocity = 0.0125, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
   std::optional<double> stop_fraction;
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
@@ -400,8 +400,8 @@ void run_suite(const SuiteOptions& o) {
 
 void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--loading", o.loading,
-                "fixed: the platens at --platen-velocity-m-s throughout; adaptive: --fast-factor times faster while "
-                "the specimen is linear, slowing to --platen-velocity-m-s toward the peak")
+                "adaptive: as fast as the specimen stays quasi-static (unbalanced-force ratio held to --unbalanced-target), "
+                "between --platen-velocity-m-s and --fast-factor times it; fixed: --platen-velocity-m-s throughout")
       ->check(CLI::IsMember({"fixed", "adaptive"}))
       ->capture_default_str();
   add_renamed_option(c, "--platen-velocity-m-s", "--platen-velocity", o.platen_velocity,

@@ -155,8 +155,9 @@ Rig set_up_boundaries(World& w, const LabDef& def) {
     g.lateral = {{right, -1, 0, def.sigma3, g.H0, def.servo_alpha}, {left, 1, 0, def.sigma3, g.H0, def.servo_alpha}};
   }
   prepare(w);
+  const double fastest = def.loading == Loading::adaptive ? def.fast_factor * def.platen_velocity : def.platen_velocity;
   for (auto& s : g.lateral) {
-    s.max_step = def.lateral_speed_factor * def.platen_velocity * w.dt;  // bulging post-peak outruns the platens
+    s.max_step = def.lateral_speed_factor * fastest * w.dt;  // bulging post-peak outruns the platens
     s.beta = def.servo_beta;
   }
   return g;

@@ -35,9 +35,9 @@ struct LabDef {
   LabTest test = LabTest::ucs;
   double sigma3 = 0;                  // biaxial confinement [Pa]
   // loading
-  Loading loading = Loading::fixed;
-  double platen_velocity = 0.025;     // each platen or grip [m/s]; halving it changes the marble UCS by < 1 %;
-                                      // adaptive: the speed near the peak
+  Loading loading = Loading::adaptive;
+  double platen_velocity = 0.0125;    // each platen or grip [m/s]: fixed, the speed; adaptive, the slowest (the
+                                      // rate study's reference: 0.025 -> 0.0125 changed the marble UCS by 0.6 %)
   int ramp_steps = 2000;              // steps to reach the first speed
   // adaptive loading: at each record the speed is scaled by sqrt(unbalanced_target / R), R the
   // median unbalanced-force ratio of the last unbalanced_records records (a median: a single

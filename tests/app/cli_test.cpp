@@ -186,7 +186,7 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(again.code == 0);
   CHECK(again.out.find("kept from an earlier run") != std::string::npos);
   // ... but never a kept run made at another rate, which would mix into the table unseen.
-  const auto slower = gbmlab(suite + " --force --platen-velocity 0.0125");
+  const auto slower = gbmlab(suite + " --force --platen-velocity 0.025");
   CHECK(slower.code == 1);
   CHECK(slower.out.find("platen_velocity_m_s") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
@@ -235,7 +235,8 @@ TEST_CASE("cli: a test killed (SIGKILL) at a random moment and resumed gives the
   REQUIRE(gbmlab("dem specimen --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 --seed 7 "
                  "--no-plot --out " + (dir / "spec").string()).code == 0);
   const std::string test = "dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --specimen " +
-                           (dir / "spec").string() + " --test biaxial --sigma3-MPa 5 --no-plot --checkpoint-every-steps 2000 --out ";
+                           (dir / "spec").string() + " --test biaxial --sigma3-MPa 5 --no-plot --checkpoint-every-steps 2000 "
+                           "--loading fixed --platen-velocity-m-s 0.0125 --out ";
   REQUIRE(gbmlab(test + (dir / "whole").string()).code == 0);
   auto text = [](const std::filesystem::path& f, bool drop_wall_time) {
     std::ifstream in(f);

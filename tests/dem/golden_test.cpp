@@ -37,6 +37,8 @@ LabResult lab_run(const char* material, LabTest test, double sigma3, std::uint64
   LabDef L;
   L.test = test;
   L.sigma3 = sigma3;
+  L.loading = Loading::fixed;  // the settings the values were pinned with
+  L.platen_velocity = 0.025;
   auto r = run_lab_test(w, L);
   hash = state_hash(w);
   return r;

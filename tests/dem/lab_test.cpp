@@ -104,6 +104,7 @@ TEST_CASE("lab: a small UCS test is deterministic for a seed and breaks mostly g
     auto w = build_world(make_specimen(intact(), d), intact());
     LabDef L;
     L.test = LabTest::ucs;
+    L.loading = Loading::fixed, L.platen_velocity = 0.025;  // the golden test's settings
     return run_lab_test(w, L);
   };
   const auto a = run(7), b = run(7), c = run(8);
@@ -171,7 +172,9 @@ height_m = 0.05
     return std::string();
   };
   CHECK(with("R_ratio = 1.66", "R_ratio = 1.66\nR_rati = 2") == "m.toml:4: particles.R_rati: unknown key");
-  CHECK(with("E_c_Pa = 60e9", "E_c_Pa = -1") == "m.toml:5: contacts.E_c_Pa: must be positive, got -1");
+  CHECK(with("E_c_Pa = 60e9", "E_c_Pa = -1") == "m.toml:5: contacts.E_c_Pa: must lie in [1000, 1e+13] Pa, got -1");
+  CHECK(with("sigma_c_Pa = 150e6", "sigma_c_Pa = 1e300").find("parallel_bond.sigma_c_Pa: must lie in") != std::string::npos);
+  CHECK(with("phi_b_deg = 35", "phi_b_deg = 35\npsi_deg = 95").find("smooth_joint.psi_deg") != std::string::npos);
   CHECK(with("fractions = [0.5, 0.5]", "fractions = [0.5, 0.4]").find("must sum to 1") != std::string::npos);
   CHECK(with("c_Pa = 300e6\n", "").find("parallel_bond.c_Pa: missing") != std::string::npos);
   CHECK(with("[specimen]", "[specimens]").find("unknown table") != std::string::npos);
