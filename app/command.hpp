@@ -12,9 +12,7 @@
 
 namespace gbmlab::app {
 
-struct NumericalFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using gbmlab::NumericalFailure;
 // Ctrl-C during a run: outputs are consistent, exit 130.
 using gbmlab::Interrupted;
 
@@ -23,6 +21,7 @@ void add_rockmass_commands(CLI::App& app);  // rockmass analyze, report
 void add_dem_commands(CLI::App& app);       // dem scene (and, through it, the lab below)
 void add_dem_lab_commands(CLI::App& dem);   // dem specimen, dem test, dem suite
 void add_dem_compare_command(CLI::App& dem);  // dem compare
+void add_calibrate_command(CLI::App& dem);    // dem calibrate
 void add_diagnose_commands(CLI::App& app);  // diagnose, diagnose-trials
 
 // Prints JSON or text to stdout.

@@ -80,6 +80,7 @@ void add_dem_commands(CLI::App& app) {
   s->callback([opts] { run_scene_command(*opts); });
   add_dem_lab_commands(*dem);
   add_dem_compare_command(*dem);
+  add_calibrate_command(*dem);
 }
 
 }  // namespace gbmlab::app

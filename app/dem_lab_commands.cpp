@@ -39,13 +39,7 @@ struct SpecimenOptions {
 };
 
 std::pair<double, double> parse_size(const std::string& text, const MaterialDef& m) {
-  if (text.empty()) return {m.width, m.height};
-  const auto x = text.find('x');
-  const auto w = x == std::string::npos ? std::nullopt : parse_finite(text.substr(0, x));
-  const auto h = x == std::string::npos ? std::nullopt : parse_finite(text.substr(x + 1));
-  if (!w || !h || !(*w > 0) || !(*h > 0))
-    throw_input_error("", 0, "--size-mm", "expected WIDTHxHEIGHT in mm, e.g. 20x50; got '{}'", text);
-  return {*w * 1e-3, *h * 1e-3};
+  return text.empty() ? std::pair{m.width, m.height} : parse_size_mm(text, "--size-mm");
 }
 
 void say(const std::string& s) { fmt::print(stderr, "gbmlab dem: {}\n", s); }

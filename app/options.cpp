@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 
 namespace gbmlab::app {
@@ -23,6 +24,15 @@ void require_options(CLI::App* c, std::vector<CLI::Option*> options) {
     }
     (void)c;
   });
+}
+
+std::pair<double, double> parse_size_mm(const std::string& text, const std::string& flag) {
+  const auto x = text.find('x');
+  const auto w = x == std::string::npos ? std::nullopt : parse_finite(text.substr(0, x));
+  const auto h = x == std::string::npos ? std::nullopt : parse_finite(text.substr(x + 1));
+  if (!w || !h || !(*w > 0) || !(*h > 0))
+    throw_input_error("", 0, flag, "expected WIDTHxHEIGHT in mm, e.g. 20x50; got '{}'", text);
+  return {*w * 1e-3, *h * 1e-3};
 }
 
 std::vector<CLI::Option*> add_gsi_options(CLI::App* c, GsiOptions& o, bool with_gsi) {

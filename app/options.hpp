@@ -27,6 +27,9 @@ CLI::Option* add_renamed_option(CLI::App* c, const std::string& name, const std:
 // Each of these options must be given under one of its spellings (checked when parsing ends).
 void require_options(CLI::App* c, std::vector<CLI::Option*> options);
 
+// "WIDTHxHEIGHT" in mm to metres; InputError naming the flag.
+std::pair<double, double> parse_size_mm(const std::string& text, const std::string& flag);
+
 // sigma_ci, m_i, GSI, D, C_m, C_s, as `hb params`, `gsi back` and the rock-mass fits take them.
 struct GsiOptions {
   double sigma_ci_MPa = 0, m_i = 0, gsi = 0, D = 0;

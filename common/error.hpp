@@ -44,6 +44,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+// A numerical result that cannot be used (a fit that did not converge, no evaluation that
+// succeeded); the CLI exits 3.
+class NumericalFailure : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 // Checks for command-line or config parameters: a clear message instead of a silent NaN later.
 void require_finite(double value, const std::string& field);
 void require_range(double value, double lo, double hi, const std::string& field);

@@ -1,6 +1,7 @@
 #include "ensemble/runner.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <future>
@@ -138,16 +139,39 @@ void run_worker(const std::vector<Job>& jobs) {
 
 }  // namespace
 
+// Every rank gets the root's outcomes, so that all can decide the same next step (a calibration's
+// next points). Text: for each outcome, ok, rank and the three strings with their lengths.
+void share(std::vector<JobOutcome>& out, std::size_t n) {
+  std::string bytes;
+  if (g_rank == 0)
+    for (const auto& o : out)
+      bytes += fmt::format("{} {} {} {} {}\n", o.ok ? 1 : 0, o.rank, o.name.size(), o.result.size(), o.error.size()) + o.name +
+               o.result + o.error;
+  long size = static_cast<long>(bytes.size());
+  MPI_Bcast(&size, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  bytes.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+  if (g_rank == 0) return;
+  out.assign(n, {});
+  std::size_t pos = 0;
+  for (auto& o : out) {
+    const auto eol = bytes.find('\n', pos);
+    int ok = 0;
+    std::size_t a = 0, b = 0, c = 0;
+    std::sscanf(bytes.c_str() + pos, "%d %d %zu %zu %zu", &ok, &o.rank, &a, &b, &c);
+    pos = eol + 1;
+    o.ok = ok != 0, o.name = bytes.substr(pos, a), o.result = bytes.substr(pos + a, b), o.error = bytes.substr(pos + a + b, c);
+    pos += a + b + c;
+  }
+}
+
 std::vector<JobOutcome> run_ensemble(const std::vector<Job>& jobs, const EnsembleDef& def) {
   if (!g_mpi || g_ranks == 1) return run_local(jobs, def);
-  if (g_rank == 0) {
-    auto out = run_root(jobs, def);
-    MPI_Barrier(MPI_COMM_WORLD);
-    return out;
-  }
-  run_worker(jobs);
-  MPI_Barrier(MPI_COMM_WORLD);
-  return {};
+  std::vector<JobOutcome> out;
+  if (g_rank == 0) out = run_root(jobs, def);
+  else run_worker(jobs);
+  share(out, jobs.size());
+  return out;
 }
 
 EnsembleSession::EnsembleSession(int& argc, char**& argv) {

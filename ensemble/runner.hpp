@@ -7,13 +7,13 @@
 // thread wastes nothing, and 2 threads on a loaded machine only wait). Under Open MPI (the
 // process was started by mpirun with more than one rank): a work queue over the ranks; every rank
 // builds the same job list (the same command line), rank 0 hands out job indices as ranks ask,
-// runs jobs itself between messages, and gathers the results; the other ranks return an empty
-// list. A job that throws is reported with its error and the others go on. Results do not depend
-// on how the jobs were spread: each job is deterministic on its own.
+// runs jobs itself between messages, gathers the results and shares them with every rank (so all
+// can take the same next decision). A job that throws is reported with its error and the others
+// go on. Results do not depend on how the jobs were spread: each job is deterministic on its own.
 //
 //   EnsembleSession session(argc, argv);   // in main(): MPI_Init when under mpirun
 //   auto outcomes = run_ensemble(jobs, {.workers = 0});
-//   if (!is_root()) return;                 // only rank 0 writes tables
+//   if (!is_root()) return;                 // every rank has the outcomes; only rank 0 writes
 #include <atomic>
 #include <functional>
 #include <string>

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -225,6 +226,20 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   for (double d : m.grain_diameters)
     if (d < 2 * m.R_max()) g.fail("diameters_m", 0, "grains must be larger than the largest particle");
   return m;
+}
+
+std::string material_toml(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  const auto text = read_file(path);
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error& e) {
+    throw_input_error(path.string(), e.source().begin.line, "", "invalid TOML: {}", e.description());
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+  std::ostringstream out;
+  out << root << "\n";
+  return out.str();
 }
 
 MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides) {

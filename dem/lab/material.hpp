@@ -47,6 +47,8 @@ struct MaterialDef {
 // overrides ("marble.toml [grains.split=\"area\"]"), and so does every summary that names it.
 MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 MaterialDef parse_material(const std::string& text, const std::string& label, const std::vector<std::string>& overrides = {});
+// The material file's TOML with the overrides applied (a calibrated material to ship).
+std::string material_toml(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 
 // The joint definition a grain-boundary pair (radii R_A, R_B) gets: stiffness inherited from the
 // linear contact and parallel bond it replaces, times the material's factor (Bahrani et al. 3.4).

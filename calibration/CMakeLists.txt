@@ -1,0 +1,5 @@
+add_library(gbmlab_calibration calibration.cpp)
+add_library(gbmlab::calibration ALIAS gbmlab_calibration)
+target_include_directories(gbmlab_calibration PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(gbmlab_calibration PUBLIC cxx_std_20)
+target_link_libraries(gbmlab_calibration PUBLIC gbmlab::dem_lab gbmlab::rockmass PRIVATE gbmlab::fitting gbmlab::ensemble gbmlab::warnings)

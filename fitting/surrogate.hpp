@@ -1,0 +1,34 @@
+#pragma once
+// A Gaussian-process surrogate of one expensive response over the unit cube: the mean and the
+// standard deviation of the prediction anywhere, from a handful of evaluated points. Squared-
+// exponential kernel with one length scale per dimension, a constant mean, a noise variance
+// (the response's own scatter: seed-to-seed, for DEM responses); the hyperparameters maximise
+// the marginal likelihood (GSL's simplex over their logs). Linear algebra: Eigen.
+//
+//   auto gp = fit_gaussian_process(xs, ys);   // xs in [0, 1]^d
+//   auto [mean, sd] = gp.predict(x);
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace gbmlab::fitting {
+
+struct GaussianProcess {
+  std::vector<std::vector<double>> x;  // training points (unit cube)
+  Eigen::VectorXd alpha;               // K^-1 (y - mean)
+  Eigen::MatrixXd L;                   // Cholesky factor of K
+  std::vector<double> length;          // per dimension (unit-cube units)
+  double signal_var = 1, noise_var = 1e-6, mean = 0;
+  double scale = 1;                    // responses were divided by this (their spread)
+
+  // Mean and standard deviation of the latent response (noise excluded) at u.
+  std::pair<double, double> predict(const std::vector<double>& u) const;
+};
+
+// Needs at least 2 points. noise_floor: the smallest noise variance allowed, relative to the
+// responses' variance (a deterministic response still gets a little jitter).
+GaussianProcess fit_gaussian_process(const std::vector<std::vector<double>>& x, const std::vector<double>& y,
+                                     double noise_floor = 1e-6);
+
+}  // namespace gbmlab::fitting

@@ -1,0 +1,23 @@
+# Fuzz harnesses of the input readers. With clang and GBMLAB_FUZZ=ON: libFuzzer binaries
+# (scripts/fuzz.sh runs them); otherwise each harness is linked to replay_main.cpp and replays
+# its committed corpus (fuzz/corpus/<harness>/, crash regressions included) as a test.
+set(gbmlab_fuzz_harnesses csv lab_data material scene)
+set(gbmlab_fuzz_links_csv gbmlab::common)
+set(gbmlab_fuzz_links_lab_data gbmlab::rockmass)
+set(gbmlab_fuzz_links_material gbmlab::dem_lab)
+set(gbmlab_fuzz_links_scene gbmlab::dem_engine)
+foreach(h IN LISTS gbmlab_fuzz_harnesses)
+  if(GBMLAB_FUZZ)
+    add_executable(gbmlab_fuzz_${h} ${h}_fuzz.cpp)
+    target_compile_options(gbmlab_fuzz_${h} PRIVATE -fsanitize=fuzzer)
+    target_link_options(gbmlab_fuzz_${h} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(gbmlab_fuzz_${h} ${h}_fuzz.cpp replay_main.cpp)
+    if(GBMLAB_TESTS)
+      add_test(NAME fuzz_replay_${h} COMMAND gbmlab_fuzz_${h} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
+      set_tests_properties(fuzz_replay_${h} PROPERTIES LABELS unit)
+    endif()
+  endif()
+  target_link_libraries(gbmlab_fuzz_${h} PRIVATE ${gbmlab_fuzz_links_${h}} gbmlab::warnings)
+  set_target_properties(gbmlab_fuzz_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endforeach()

@@ -1,0 +1,45 @@
+// Space-filling designs and the Gaussian-process surrogate, against what they must do.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "fitting/design.hpp"
+#include "fitting/surrogate.hpp"
+
+using namespace gbmlab::fitting;
+
+TEST_CASE("design: Sobol points fill the cube evenly; bounds map both ways, log where asked") {
+  const auto pts = sobol_unit(64, 3);
+  REQUIRE(pts.size() == 64);
+  for (std::size_t d = 0; d < 3; ++d) {
+    int low = 0;
+    for (const auto& p : pts) {
+      CHECK(p[d] >= 0.0);
+      CHECK(p[d] < 1.0);
+      low += p[d] < 0.5;
+    }
+    CHECK(low == 32);  // a (0, m, s)-net: every half of every axis holds exactly half the points
+  }
+  const DesignBound lin{2, 6, false}, lg{1e6, 1e8, true};
+  CHECK(to_value(lin, 0.25) == doctest::Approx(3));
+  CHECK(to_value(lg, 0.5) == doctest::Approx(1e7));
+  CHECK(to_unit(lg, to_value(lg, 0.3)) == doctest::Approx(0.3));
+}
+
+TEST_CASE("surrogate: a Gaussian process reproduces a smooth response and knows where it is unsure") {
+  auto f = [](const std::vector<double>& u) { return 10 + 3 * std::sin(3 * u[0]) + 2 * u[1] * u[1]; };
+  const auto xs = sobol_unit(24, 2);
+  std::vector<double> ys;
+  for (const auto& x : xs) ys.push_back(f(x));
+  const auto gp = fit_gaussian_process(xs, ys);
+  double worst = 0;
+  for (const auto& u : sobol_unit(50, 2, 100)) worst = std::max(worst, std::abs(gp.predict(u).first - f(u)));
+  CHECK(worst < 0.15);  // 5 % of the response's range
+  CHECK(gp.predict(xs[3]).second < 0.05);                         // sure at an evaluated point
+  CHECK(gp.predict({1.6, 1.6}).second > gp.predict(xs[3]).second);  // less sure far outside
+  // Noisy responses: the fitted noise absorbs the scatter instead of interpolating it.
+  std::vector<double> noisy = ys;
+  for (std::size_t k = 0; k < noisy.size(); ++k) noisy[k] += (k % 2 ? 0.3 : -0.3);
+  const auto smooth = fit_gaussian_process(xs, noisy);
+  CHECK(smooth.noise_var * smooth.scale * smooth.scale > 0.01);
+}
