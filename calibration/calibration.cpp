@@ -418,6 +418,13 @@ Calibration calibrate(const CalibrationDef& def) {
       c.consistent[k].lower = std::min(c.consistent[k].lower, v[k]), c.consistent[k].upper = std::max(c.consistent[k].upper, v[k]),
       ++c.consistent[k].n;
   }
+  // The candidates sample the box at a finite resolution: widen by one spacing (in unit space).
+  const double spacing = std::pow(static_cast<double>(candidates.size()), -1.0 / static_cast<double>(d));
+  for (std::size_t k = 0; k < d; ++k)
+    if (c.consistent[k].n > 0) {
+      c.consistent[k].lower = fitting::to_value(b[k], std::max(0.0, fitting::to_unit(b[k], c.consistent[k].lower) - spacing));
+      c.consistent[k].upper = fitting::to_value(b[k], std::min(1.0, fitting::to_unit(b[k], c.consistent[k].upper) + spacing));
+    }
   for (std::size_t k = 0; k < d; ++k)  // the evaluated points that met the targets belong to it too
     for (auto i : c.within_tolerance)
       c.consistent[k].lower = std::min(c.consistent[k].lower, c.evaluations[i].values[k]),

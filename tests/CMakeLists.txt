@@ -14,3 +14,4 @@ gbmlab_add_test(dem_engine SOURCES
   dem/scene_test.cpp dem/rough_joint_test.cpp
   LINK Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
 gbmlab_add_test(dem_lab SOURCES dem/lab_test.cpp dem/golden_test.cpp LABELS physics)
+gbmlab_add_test(calibration SOURCES calibration/calibration_test.cpp LABELS physics)

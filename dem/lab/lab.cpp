@@ -171,8 +171,10 @@ struct PlatenSpeed {
   std::int64_t decided = 0;
   std::vector<double> ratios;          // the last unbalanced-force ratios
 
+  // Both modes ramp to platen_velocity; adaptive then speeds up as the records allow (a weak
+  // specimen that fails within the ramp, as granulated marble in tension, is tested at the reference).
   static PlatenSpeed start(const LabDef& def) {
-    const double v = def.loading == Loading::adaptive ? std::min(2.0, def.fast_factor) * def.platen_velocity : def.platen_velocity;
+    const double v = def.platen_velocity;
     return {v, v, v, 0, {}};
   }
 

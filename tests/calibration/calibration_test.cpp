@@ -1,0 +1,99 @@
+// The calibration: bad requests refused before any run; synthetic recovery on tiny specimens
+// (targets made by the DEM itself at parameters the search is not told).
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "calibration/calibration.hpp"
+#include "common/error.hpp"
+#include "dem/lab/lab.hpp"
+#include "dem/lab/specimen.hpp"
+
+using namespace gbmlab;
+using namespace gbmlab::calibration;
+
+namespace {
+const std::string kIntact = GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml";
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("calibration: an unknown key, a bound the material refuses, an impossible target or a budget below the design are errors before any run") {
+  CHECK(error_of([] { parse_free_key("smooth_joint.sigma_x_Pa=1e6:2e7", kIntact, {}); }).find("unknown key") != std::string::npos);
+  CHECK(error_of([] { parse_free_key("parallel_bond.phi_deg=10:95", kIntact, {}); }).find("the bound 95 is not a valid value") !=
+        std::string::npos);
+  CHECK(error_of([] { parse_free_key("smooth_joint.sigma_b_Pa=2e7:1e6", kIntact, {}); }).find("LOWER must be below UPPER") !=
+        std::string::npos);
+  const auto dir = scratch("calibration_bad");
+  std::ofstream(dir / "t.csv") << "test,sigma3_MPa,sigma1_MPa,E_GPa\nucs,0,70,-5\n";
+  CHECK(error_of([&] { read_targets(dir / "t.csv"); }).find("t.csv:2: E_GPa") == 0);  // the lab reader refuses it first
+  std::ofstream(dir / "u.csv") << "test,sigma3_MPa,sigma1_MPa\nucs,0,70\n";
+  TargetDef negative_nu;
+  negative_nu.extra["nu"] = -0.3;
+  CHECK(error_of([&] { read_targets(dir / "u.csv", negative_nu); }).find("nu: a target the DEM can produce must be positive") !=
+        std::string::npos);
+  CalibrationDef def;
+  def.material = kIntact;
+  def.free = {parse_free_key("smooth_joint.c_b_Pa=2e7:1.5e8", kIntact, {}), parse_free_key("smooth_joint.sigma_b_Pa=1e6:2e7", kIntact, {})};
+  def.targets = {{"UCS_MPa", 70, 3.5}};
+  def.budget = 4;  // the design alone needs 6
+  def.out = dir / "run";
+  CHECK(error_of([&] { calibrate(def); }).find("--budget: 4 evaluations cannot hold the design of 6 points") == 0);
+  CHECK_FALSE(std::filesystem::exists(def.out / "evaluations"));  // refused before any run
+}
+
+TEST_CASE("calibration: synthetic recovery on 4 x 10 mm specimens, three hidden draws") {
+  const auto start = dem::load_material(kIntact);
+  dem::SpecimenDef sd;
+  sd.width = 4e-3, sd.height = 10e-3, sd.seed = 1;
+  const auto specimen = dem::make_specimen(start, sd);  // the search's own seed-1 specimen
+  std::mt19937 rng(2026);
+  for (int draw = 0; draw < 3; ++draw) {
+    CAPTURE(draw);
+    // Hidden: a grain-boundary cohesion and tensile strength (they drive UCS and sigma_t).
+    const double c_b = std::exp(std::uniform_real_distribution<double>(std::log(3e7), std::log(1.2e8))(rng));
+    const double s_b = std::exp(std::uniform_real_distribution<double>(std::log(2e6), std::log(1e7))(rng));
+    const auto truth = dem::load_material(kIntact, {fmt::format("smooth_joint.c_b_Pa={}", c_b), fmt::format("smooth_joint.sigma_b_Pa={}", s_b)});
+    dem::LabDef ucs, tension;
+    ucs.test = dem::LabTest::ucs, tension.test = dem::LabTest::tension;
+    auto w1 = dem::build_world(specimen, truth);
+    auto w2 = dem::build_world(specimen, truth);
+    const double UCS = dem::run_lab_test(w1, ucs).peak_stress / 1e6, st = dem::run_lab_test(w2, tension).peak_stress / 1e6;
+    const auto dir = scratch(fmt::format("calibration_recovery_{}", draw));
+    std::ofstream(dir / "targets.csv") << fmt::format("test,sigma3_MPa,sigma1_MPa\ntension,{},0\nucs,0,{}\n", -st, UCS);
+
+    CalibrationDef def;
+    def.material = kIntact;
+    def.free = {parse_free_key("smooth_joint.c_b_Pa=2e7:1.5e8", kIntact, {}), parse_free_key("smooth_joint.sigma_b_Pa=1e6:2e7", kIntact, {})};
+    def.targets = read_targets(dir / "targets.csv");
+    def.budget = 14, def.width = 4e-3, def.height = 10e-3, def.seeds = 1, def.confirm_seeds = 0;
+    def.out = dir / "run";
+    const auto c = calibrate(def);
+    MESSAGE(fmt::format("draw {}: hidden c_b {:.3g}, sigma_b {:.3g}; {} DEM evaluations; result {:.3g}, {:.3g}; consistent "
+                        "{:.3g}-{:.3g}, {:.3g}-{:.3g}",
+                        draw, c_b, s_b, c.evaluations.size(), c.evaluations[*c.best].values[0], c.evaluations[*c.best].values[1],
+                        c.consistent[0].lower, c.consistent[0].upper, c.consistent[1].lower, c.consistent[1].upper));
+    CHECK(c.met);                                  // the targets are met within their tolerance
+    CHECK(c.evaluations.size() <= def.budget);
+    CHECK(c_b >= c.consistent[0].lower);           // the hidden values lie in the reported set
+    CHECK(c_b <= c.consistent[0].upper);
+    CHECK(s_b >= c.consistent[1].lower);
+    CHECK(s_b <= c.consistent[1].upper);
+  }
+}
