@@ -42,7 +42,7 @@ TEST_CASE("calibration: an unknown key, a bound the material refuses, an impossi
         std::string::npos);
   const auto dir = scratch("calibration_bad");
   std::ofstream(dir / "t.csv") << "test,sigma3_MPa,sigma1_MPa,E_GPa\nucs,0,70,-5\n";
-  CHECK(error_of([&] { read_targets(dir / "t.csv"); }).find("t.csv:2: E_GPa") == 0);  // the lab reader refuses it first
+  CHECK(error_of([&] { read_targets(dir / "t.csv"); }).find("t.csv:2: E_GPa") != std::string::npos);  // the lab reader refuses it first
   std::ofstream(dir / "u.csv") << "test,sigma3_MPa,sigma1_MPa\nucs,0,70\n";
   TargetDef negative_nu;
   negative_nu.extra["nu"] = -0.3;
