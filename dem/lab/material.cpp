@@ -167,7 +167,8 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   if (rule != "pfc4" && rule != "pfc5") c.fail("stiffness_convention", 0, "must be \"pfc4\" or \"pfc5\"");
   m.convention = rule == "pfc4" ? StiffnessConvention::pfc4 : StiffnessConvention::pfc5;
 
-  const Table b(root, "parallel_bond", label, {"E_bar_Pa", "kratio_bar", "lambda", "sigma_c_Pa", "c_Pa", "phi_deg", "beta"});
+  const Table b(root, "parallel_bond", label,
+                {"E_bar_Pa", "kratio_bar", "lambda", "sigma_c_Pa", "c_Pa", "phi_deg", "beta", "weibull_modulus"});
   m.bond.E_bar = b.pascals("E_bar_Pa", 1e3, 1e13);
   m.bond.kratio = b.positive("kratio_bar", 1.0);
   m.bond.lambda = b.positive("lambda", 1.0);
@@ -175,12 +176,15 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   m.bond.cohesion = b.pascals("c_Pa", 1e-3, 1e11);
   m.bond.phi_deg = b.number("phi_deg", 0.0);
   m.bond.beta = b.number("beta", 1.0);
+  m.weibull_modulus = b.number("weibull_modulus", 0.0);
+  if (m.weibull_modulus != 0 && !(m.weibull_modulus >= 0.5 && m.weibull_modulus <= 1e3))
+    b.fail("weibull_modulus", "must lie in [0.5, 1000] (or 0: uniform strengths)");
   // The engine's own checks, now, with this file's keys (not after genesis).
   b.check([&] { ParallelBond::validate({m.contact, m.bond}); },
           {{"E_bar", "E_bar_Pa"}, {"kratio_bar", "kratio_bar"}, {"sigma_c", "sigma_c_Pa"}, {"c", "c_Pa"}});
 
   const Table j(root, "smooth_joint", label,
-                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear", "roughness"});
+                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear", "roughness", "damage_fraction"});
   m.joint.stiffness_factor = j.positive("stiffness_factor");
   m.joint.sigma_b = j.pascals("sigma_b_Pa", 0, 1e11);
   m.joint.cohesion = j.pascals("c_b_Pa", 0, 1e11);
@@ -192,6 +196,8 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   const auto shear = j.text("bond_shear", "coulomb");
   if (shear != "coulomb" && shear != "constant") j.fail("bond_shear", 0, "must be \"coulomb\" or \"constant\"");
   m.joint.coulomb_bond = shear == "coulomb";
+  m.joint.damage_fraction = j.number("damage_fraction", 0.0);
+  if (!(m.joint.damage_fraction >= 0 && m.joint.damage_fraction < 1)) j.fail("damage_fraction", "must lie in [0, 1)");
   if (const auto* rough = j.subtable("roughness")) {  // rough grain boundaries (dem/engine/models/rough_joint.hpp)
     const Table r(rough, "smooth_joint.roughness", label, {"phi_r_deg", "i_deg", "sigma_T_Pa", "u_c_m"});
     RoughnessDef d;

@@ -22,6 +22,7 @@ struct JointMaterial {
   // Rough boundaries (Patton with wear): once unbonded they slide at phi_r + i instead of phi_b
   // (smooth_joint.roughness = { phi_r_deg (default phi_b_deg), i_deg, sigma_T_Pa, u_c_m }).
   std::optional<RoughnessDef> roughness;
+  double damage_fraction = 0;   // grain boundaries left unbonded before the test (heating damage) [-]
 };
 
 struct MaterialDef {
@@ -32,6 +33,7 @@ struct MaterialDef {
   LinearDef contact;            // linear part of every particle contact
   StiffnessConvention convention = StiffnessConvention::pfc4;
   BondDef bond;                 // parallel bonds inside grains
+  double weibull_modulus = 0;   // > 0: each bond's strengths x a Weibull factor of mean 1 (heterogeneous grains) [-]
   JointMaterial joint;          // smooth joints on grain boundaries
   std::vector<double> grain_diameters;  // [m]
   std::vector<double> grain_fractions;  // [-] sum 1

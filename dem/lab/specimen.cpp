@@ -89,6 +89,15 @@ Specimen make_specimen(const MaterialDef& m, const SpecimenDef& def,
   return s;
 }
 
+namespace {
+// A number in [0, 1) fixed by the specimen's seed and the pair: the same bonds are damaged or
+// weakened at every parameter value (common random numbers), different ones on another seed.
+double pair_draw(std::uint64_t seed, std::uint32_t i, std::uint32_t j, std::uint64_t stream) {
+  std::uint64_t state = seed * 0x9e3779b97f4a7c15ull ^ ((std::uint64_t{i} << 32) | j) ^ (stream << 60);
+  return uniform01(state);
+}
+}  // namespace
+
 World build_world(const Specimen& s, const MaterialDef& m) {
   World w;
   w.def.stiffness_convention = m.convention;
@@ -97,15 +106,24 @@ World build_world(const Specimen& s, const MaterialDef& m) {
   for (std::size_t k = 0; k < s.x.size(); ++k) add_particle(w, s.x[k], s.y[k], s.r[k], m.density);
   LinearDef lin = m.contact;
   lin.incremental = true;  // bonded pairs: the linear force starts from zero with the bond (spec 1.1)
+  // Weibull factors of mean 1: F = (-ln u)^(1/k) / Gamma(1 + 1/k).
+  const double weibull_mean = m.weibull_modulus > 0 ? std::tgamma(1 + 1 / m.weibull_modulus) : 1.0;
   for (const auto& b : s.bonds) {
-    if (b.boundary && m.joint.roughness) {
+    if (b.boundary) {
       auto joint = grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny);
-      joint.mu.reset();  // the roughness sets the sliding
-      add_contact<RoughJoint>(w, b.i, b.j, {joint, *m.joint.roughness});
-    } else if (b.boundary)
-      add_contact<SmoothJoint>(w, b.i, b.j, grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny));
-    else
-      add_contact<ParallelBond>(w, b.i, b.j, {lin, m.bond});
+      if (m.joint.damage_fraction > 0 && pair_draw(s.def.seed, b.i, b.j, 1) < m.joint.damage_fraction) joint.bonded = false;
+      if (m.joint.roughness) {
+        joint.mu.reset();  // the roughness sets the sliding
+        add_contact<RoughJoint>(w, b.i, b.j, {joint, *m.joint.roughness});
+      } else {
+        add_contact<SmoothJoint>(w, b.i, b.j, joint);
+      }
+    } else {
+      double g = 1;
+      if (m.weibull_modulus > 0)
+        g = std::pow(-std::log(1 - pair_draw(s.def.seed, b.i, b.j, 2)), 1 / m.weibull_modulus) / weibull_mean;
+      add_contact<ParallelBond>(w, b.i, b.j, {lin, m.bond, std::max(g, 1e-6)});
+    }
   }
   return w;
 }

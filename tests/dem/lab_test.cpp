@@ -266,3 +266,27 @@ TEST_CASE("lab: a start-up fluctuation is not a peak; the post-peak stop needs a
   CHECK(r.cracks_at_peak.total() > 0);
   if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
 }
+
+TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unbonded; Weibull grains have mean-1 strengths of its spread") {
+  auto damaged = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.damage_fraction=0.3"});
+  const auto w = build_world(small_specimen(), damaged);
+  const auto& joints = w.contacts.of<SmoothJoint>();
+  std::size_t unbonded = 0;
+  for (std::size_t r = 0; r < joints.size(); ++r) unbonded += w.contacts.bond[joints.contact[r]] == BondState::none;
+  const double share = static_cast<double>(unbonded) / static_cast<double>(joints.size());
+  CHECK(share == doctest::Approx(0.3).epsilon(0.2));  // binomial scatter of a few hundred joints
+  CHECK(build_world(small_specimen(), damaged).contacts.bond == w.contacts.bond);  // the same bonds each time (CRN)
+
+  const auto weibull = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=3"});
+  const auto v = build_world(small_specimen(), weibull);
+  const auto& bonds = v.contacts.of<ParallelBond>();
+  double mean = 0, ss = 0;
+  for (double g : bonds.strength) mean += g / static_cast<double>(bonds.size());
+  for (double g : bonds.strength) ss += (g - mean) * (g - mean);
+  const double cov = std::sqrt(ss / static_cast<double>(bonds.size() - 1)) / mean;
+  CHECK(mean == doctest::Approx(1.0).epsilon(0.05));
+  // Weibull k = 3: CoV = sqrt(Gamma(1 + 2/k) / Gamma(1 + 1/k)^2 - 1) = 0.363.
+  CHECK(cov == doctest::Approx(0.363).epsilon(0.1));
+  CHECK_THROWS_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=0.1"}),
+                  gbmlab::InputError);
+}

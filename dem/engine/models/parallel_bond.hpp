@@ -66,6 +66,7 @@ struct BondDef {
 struct ParallelBondDef {
   LinearDef linear;  // the linear part (lin_mode incremental: from zero at bonding, spec 1.1)
   BondDef bond;
+  double strength_factor = 1;  // this bond's sigma_c and c are the set's times this (heterogeneous grains) [-]
 };
 
 // ---------------------------------------------------------------- model
@@ -85,10 +86,11 @@ struct ParallelBond {
     std::vector<double> kn_bar, ks_bar, R_bar;  // [Pa/m], [Pa/m], [m]
     std::vector<double> Fn_bar, Fs_bar, M_bar;  // bond loads [N], [N], [N m]
     std::vector<double> break_Fn, break_Fs, break_M;  // loads of a break this step
+    std::vector<double> strength;               // factor on the set's sigma_c and c [-]
     static constexpr auto columns =
         std::make_tuple(&Table::contact, &Table::prop, &Table::kn, &Table::ks, &Table::kn_bar, &Table::ks_bar,
                         &Table::R_bar, &Table::Fn_bar, &Table::Fs_bar, &Table::M_bar, &Table::break_Fn,
-                        &Table::break_Fs, &Table::break_M);
+                        &Table::break_Fs, &Table::break_M, &Table::strength);
   };
 
   static void validate(const Def& d) {
@@ -101,6 +103,7 @@ struct ParallelBond {
     require_range(b.phi_deg, 0, 89.999, "phi_deg");
     require_positive(b.lambda, "lambda");
     require_range(b.beta, 0, 1, "beta");
+    require_positive(d.strength_factor, "strength_factor");
   }
   static BondState initial_state(const Def&) { return BondState::intact; }
   static void init(Table& t, std::size_t r, const Def& d, const PairInfo& pair) {
@@ -109,6 +112,7 @@ struct ParallelBond {
     t.kn_bar[r] = bond_kn(d.bond.E_bar, pair.R_A, pair.R_B);
     t.ks_bar[r] = t.kn_bar[r] / d.bond.kratio;
     t.R_bar[r] = d.bond.lambda * std::min(pair.R_A, pair.R_B);
+    t.strength[r] = d.strength_factor;
     t.prop[r] = t.intern({{lp.mu, lp.incremental}, d.bond.sigma_c, d.bond.cohesion, std::tan(rad(d.bond.phi_deg)), d.bond.beta});
   }
 
@@ -127,7 +131,8 @@ struct ParallelBond {
       c.Fs[k] = lin.Fs;
       double Fn = lin.Fn, Fs = lin.Fs, M = 0;
       if (c.bond[k] == BondState::intact) {
-        const BondParams bp{t.kn_bar[r], t.ks_bar[r], t.R_bar[r], f.thickness, q.sigma_c, q.cohesion, q.tan_phi, q.beta};
+        const double g = t.strength[r];  // 1 but for heterogeneous grains: x 1 leaves the bits
+        const BondParams bp{t.kn_bar[r], t.ks_bar[r], t.R_bar[r], f.thickness, q.sigma_c * g, q.cohesion * g, q.tan_phi, q.beta};
         const auto u = parallel_bond(bp, {t.Fn_bar[r], t.Fs_bar[r], t.M_bar[r]}, inc);
         t.Fn_bar[r] = u.force.Fn, t.Fs_bar[r] = u.force.Fs, t.M_bar[r] = u.force.M;
         if (u.broke != BreakMode::none) {
