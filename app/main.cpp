@@ -3,10 +3,12 @@
 // 130 interrupted.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include <fmt/core.h>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
 #include "common/error.hpp"
 #include "common/assert.hpp"
 #include "dem/engine/step.hpp"
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gbmlab: a grain-based DEM virtual rock lab and Hoek-Brown/GSI rock-mass analysis.\n"
                "Stresses in MPa (compression positive), angles in degrees.",
                "gbmlab"};
+  app.formatter(std::make_shared<gbmlab::app::HelpFormatter>());
   app.require_subcommand(1);
   app.footer("Example: gbmlab report   (the Figure-12 analysis of the shipped Wombeyan marble data)");
   gbmlab::app::add_hb_commands(app);

@@ -15,6 +15,18 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 }  // namespace
 
+std::string HelpFormatter::make_option_opts(const CLI::Option* opt) const {
+  std::string text = CLI::Formatter::make_option_opts(opt);
+  const std::string label = " " + get_label("Excludes") + ":";
+  const auto at = text.find(label);  // CLI11 prints the excludes last
+  if (at == std::string::npos) return text;
+  text.erase(at);
+  std::string shown;
+  for (const auto* other : opt->get_excludes())
+    if (!other->get_group().empty()) shown += " " + other->get_name();
+  return shown.empty() ? text : text + label + shown;
+}
+
 void require_options(CLI::App* c, std::vector<CLI::Option*> options) {
   c->parse_complete_callback([c, options] {
     for (const auto* o : options) {

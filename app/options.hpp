@@ -24,6 +24,12 @@ CLI::Option* add_renamed_option(CLI::App* c, const std::string& name, const std:
   o->excludes(c->add_option(old, value, "old spelling of " + name)->group(""));
   return o;
 }
+// Help that leaves out the hidden old spellings (CLI11 lists every option an option excludes).
+class HelpFormatter : public CLI::Formatter {
+public:
+  std::string make_option_opts(const CLI::Option* opt) const override;
+};
+
 // Each of these options must be given under one of its spellings (checked when parsing ends).
 void require_options(CLI::App* c, std::vector<CLI::Option*> options);
 
