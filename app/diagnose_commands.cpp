@@ -147,8 +147,9 @@ void add_diagnose_commands(CLI::App& app) {
   d->add_flag("--json", o->as_json, "print JSON (effect, parameters, gap_before, gap_after, ranking)");
   d->add_flag("--force", o->force, "overwrite existing report files");
   d->add_flag("--no-plot", o->no_plot, "no gnuplot picture");
-  d->footer("Effects of hb-gsi: interlock, disturbance, curvature, tension_cutoff. Measurement sigma: a sigma1_sd_MPa "
-            "column, else replicates, else 3 % of sigma1 (10 % of a tensile strength).\n"
+  d->footer("Effects of hb-gsi: interlock, disturbance, curvature, tension_cutoff, intermediate_stress (true-triaxial "
+            "rows). Measurement scatter: a sigma1_sd_MPa column is taken as given (chi-square tests); without one it is "
+            "estimated with every fit, sd^2 = sd_abs^2 + (c sigma1)^2, and effects are tested by F tests.\n"
             "Example: gbmlab diagnose --model hb-gsi --intact data/lab/wombeyan_intact.csv "
             "--measured data/lab/wombeyan_granulated.csv --out /tmp/diagnose");
   d->callback([o] { run_diagnose(*o); });
