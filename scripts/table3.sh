@@ -10,8 +10,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
 runs=${1:-runs/table3}
 gbmlab=build/gbmlab
+# The loading that made the committed reports/dem_marble/ (before adaptive loading was the default);
+# drop it to rerun Table 3 with the default adaptive loading. The post-peak stop rule has been
+# stricter since (5 records in a row), so a rerun can find a later peak where the old rule stopped early.
+loading=(--loading fixed --platen-velocity-m-s 0.025)
 
-$gbmlab dem suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 \
+$gbmlab dem suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 "${loading[@]}" \
   --out "$runs/intact" --force
 # The granulated specimens are the intact ones: genesis and grains do not read the smooth-joint properties.
 for seed in 1 2 3; do
@@ -21,12 +25,12 @@ for seed in 1 2 3; do
     [ -e "$dir/specimen" ] || cp -r "$runs/intact/seed$seed/specimen" "$dir/"
   done
 done
-$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 \
+$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 "${loading[@]}" \
   --out "$runs/granulated" --force
 for test in tension ucs; do
   [ -e "$runs/granulated_confined/seed1/$test" ] || cp -r "$runs/granulated/seed1/$test" "$runs/granulated_confined/seed1/"
 done
-$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 \
+$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 "${loading[@]}" \
   --out "$runs/granulated_confined" --force
 $gbmlab dem compare --intact "$runs/intact" --granulated "$runs/granulated" \
   --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out reports/dem_marble --force
