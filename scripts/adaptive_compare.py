@@ -1,5 +1,6 @@
-"""Per test and seed: adaptive against fixed (peak, E, cracks at peak, steps). Used by adaptive_check.sh."""
-import csv, json, os, sys
+"""Per test and seed: adaptive against fixed (peak, E, cracks at peak, steps), then per test over the
+seeds: the mean difference against its paired standard error. Used by adaptive_check.sh."""
+import csv, json, os, statistics, sys
 
 out, size, report = sys.argv[1], sys.argv[2], sys.argv[3]
 rows = []
@@ -33,8 +34,24 @@ with open(f"{report}/comparison.md", "w") as fh:
         fh.write(f"| {r['material']} | {r['seed']} | {r['test']} | {r['peak_fixed_MPa']:.2f} | {r['peak_adaptive_MPa']:.2f} | "
                  f"{100*r['peak_diff']:+.2f} % | {100*r['E_diff']:+.2f} % | {100*r['cracks_diff']:+.1f} % | "
                  f"{r['steps_fixed']} | {r['steps_adaptive']} | {r['speedup']:.2f}x |\n")
+    fh.write("\nOver the seeds (what a suite reports): mean peak of each loading, and the mean of the paired "
+             "differences with its standard error (a |t| below 2: no difference the seeds can show).\n\n")
+    fh.write("| material | test | seeds | fixed mean ± sd (MPa) | adaptive mean ± sd | mean diff ± se | t |\n")
+    fh.write("|---|---|---:|---:|---:|---:|---:|\n")
+    for material in ("intact", "granulated"):
+        for test in sorted({r["test"] for r in rows if r["material"] == material}):
+            group = [r for r in rows if r["material"] == material and r["test"] == test]
+            f = [r["peak_fixed_MPa"] for r in group]
+            a = [r["peak_adaptive_MPa"] for r in group]
+            d = [100 * r["peak_diff"] for r in group]
+            sd = lambda x: statistics.stdev(x) if len(x) > 1 else float("nan")
+            se = sd(d) / len(d) ** 0.5
+            t = statistics.mean(d) / se if se > 0 else float("nan")
+            fh.write(f"| {material} | {test} | {len(group)} | {statistics.mean(f):.2f} ± {sd(f):.2f} | "
+                     f"{statistics.mean(a):.2f} ± {sd(a):.2f} | {statistics.mean(d):+.2f} ± {se:.2f} % | {t:+.1f} |\n")
     worst = lambda k: max(abs(r[k]) for r in rows)
     fh.write(f"\nWorst |peak diff| {100*worst('peak_diff'):.2f} %, |E diff| {100*worst('E_diff'):.2f} %, "
              f"|cracks diff| {100*worst('cracks_diff'):.1f} %; steps {sum(r['steps_fixed'] for r in rows)} fixed, "
-             f"{sum(r['steps_adaptive'] for r in rows)} adaptive.\n")
+             f"{sum(r['steps_adaptive'] for r in rows)} adaptive; wall time {sum(r['wall_fixed_s'] for r in rows):.0f} s fixed, "
+             f"{sum(r['wall_adaptive_s'] for r in rows):.0f} s adaptive (as run, machine shared).\n")
 print(open(f"{report}/comparison.md").read())

@@ -16,7 +16,7 @@
 # stopped; the report folders are replaced.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-scripts/setup.sh
+scripts/setup.sh gbmlab  # the CLI only; scripts/test.sh builds the rest
 
 size=10x25 seeds=1 out=reports/main runs=runs/main label="quick (10 x 25 mm, 1 seed)"
 if [ "${1:-}" = "--full" ]; then

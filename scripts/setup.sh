@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gbmlab builds against (only those missing; with sudo when not
-# root) and builds everything in Release into build/. Sourced by run.sh and test.sh.
+# root) and builds in Release into build/: everything, or only the CMake targets named.
+#   scripts/setup.sh [TARGET...]      (run.sh: gbmlab; test.sh: everything)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -30,4 +31,8 @@ fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j "$jobs"
+if [ $# -gt 0 ]; then
+  cmake --build build -j "$jobs" --target "$@"
+else
+  cmake --build build -j "$jobs"
+fi

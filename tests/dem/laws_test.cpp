@@ -110,14 +110,14 @@ TEST_CASE("smooth joint: bonded strength in tension and shear") {
   s = smooth_joint(p, {}, {2e-6, 0, 0}).state;  // compressed: sigma = Kn 2e-6 / A
   const double sigma = s.Fn / A;
   for (int k = 0; k < 1000000; ++k) {
-    const auto u = smooth_joint(p, s, {0, 1e-9, 0});
-    if (u.broke != BreakMode::none) {
-      CHECK(u.broke == BreakMode::shear);
-      CHECK(std::abs(u.Fs_at_break) / A == doctest::Approx(50e6 + sigma * tan_phi_b).epsilon(1e-3));
-      CHECK(std::abs(u.state.Fs) == doctest::Approx(p.mu * u.state.Fn));  // capped in the same step
+    const auto sheared = smooth_joint(p, s, {0, 1e-9, 0});
+    if (sheared.broke != BreakMode::none) {
+      CHECK(sheared.broke == BreakMode::shear);
+      CHECK(std::abs(sheared.Fs_at_break) / A == doctest::Approx(50e6 + sigma * tan_phi_b).epsilon(1e-3));
+      CHECK(std::abs(sheared.state.Fs) == doctest::Approx(p.mu * sheared.state.Fn));  // capped in the same step
       return;
     }
-    s = u.state;
+    s = sheared.state;
   }
   FAIL("never broke in shear");
 }
