@@ -6,9 +6,13 @@
 #include <fmt/format.h>
 
 #include "app/command.hpp"
+#include "app/options.hpp"
+#include "dem_diagnosis/dem_gbm.hpp"
+#include "ensemble/runner.hpp"
 #include "common/error.hpp"
 #include "common/json_text.hpp"
 #include "common/output_files.hpp"
+#include "reports/dem_diagnosis_report.hpp"
 #include "reports/diagnose_report.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/json.hpp"
@@ -17,23 +21,85 @@
 namespace gbmlab::app {
 namespace {
 
+// The DEM model's own options (diagnose and diagnose-trials --model dem-gbm).
+struct DemOptions {
+  std::string material, size_mm = "10x25";
+  std::vector<std::string> free, set;
+  std::size_t budget = 0, max_confinements = 4;
+  unsigned seeds = 2;
+  int rounds = 1, jobs = 0;
+};
+
 struct DiagnoseOptions {
   std::string model = "hb-gsi", intact, measured, out;
   std::vector<std::string> effects;
   double alpha = 0.05, confined_ratio = 0.08;
   bool as_json = false, force = false, no_plot = false;
+  DemOptions dem;
 };
+
+// The base free keys of dem-gbm by default: the grain boundaries' strengths (sigma_t <-> sigma_b,
+// UCS <-> c_b; the paper's step 3 without the stiffness, which no strength row constrains).
+const std::vector<std::string> kDemFree{"smooth_joint.sigma_b_Pa=1e4:1e6", "smooth_joint.c_b_Pa=1e5:5e7"};
+
+dem_diagnosis::DemModelDef dem_model_def(const DemOptions& o, const std::vector<std::string>& effects, const std::string& out,
+                                         const std::atomic<bool>* stop) {
+  if (o.material.empty()) throw_input_error("", 0, "--material", "--model dem-gbm needs the base material TOML");
+  if (out.empty()) throw_input_error("", 0, "--out", "--model dem-gbm keeps every DEM run in --out: give a folder");
+  dem_diagnosis::DemModelDef d;
+  d.material = o.material;
+  d.overrides = o.set;
+  for (const auto& f : o.free.empty() ? kDemFree : o.free) d.free.push_back(calibration::parse_free_key(f, d.material, d.overrides));
+  d.effects = effects;
+  d.budget = o.budget, d.seeds = o.seeds, d.jobs = o.jobs;
+  std::tie(d.width, d.height) = parse_size_mm(o.size_mm, "--size-mm");
+  d.out = out;
+  d.stop = stop;
+  d.log = [](const std::string& line) { fmt::print(stderr, "gbmlab diagnose: {}\n", line); };
+  return d;
+}
+
+void run_dem_diagnose(const DiagnoseOptions& o, const fitting::DiagnoseDef& def) {
+  if (!o.intact.empty()) throw_input_error("", 0, "--intact", "dem-gbm takes --material (the base), not --intact");
+  const bool with_plot = !o.no_plot;
+  {
+    OutputSet pre(o.out, o.force);
+    if (with_plot && !reports::gnuplot_available())
+      throw_input_error("", 0, "gnuplot", "not found; install it (the README's set-up does) or pass --no-plot");
+    for (const auto& name : reports::dem_diagnosis_report_files(with_plot)) pre.reserve(name);
+    pre.check_writable();
+  }
+  InterruptScope interrupt;
+  dem_diagnosis::DemDiagnoseDef dd;
+  dd.model = dem_model_def(o.dem, o.effects, o.out, interrupt.flag());
+  dd.diagnose = def;
+  dd.diagnose.max_rounds = o.dem.rounds;
+  dd.max_confinements = o.dem.max_confinements;
+  dd.confined_ratio = o.confined_ratio;
+  const auto result = dem_diagnosis::diagnose_dem_gbm(rockmass::read_lab_csv(o.measured), dd);
+  if (!ensemble::is_root()) return;
+  OutputSet files(o.out, o.force);
+  reports::add_dem_diagnosis_report(files, result, with_plot);
+  files.commit();
+  if (with_plot) reports::run_gnuplot(o.out, "diagnosis.gp", {"diagnosis.png"});
+  fmt::print(stderr, "gbmlab: diagnosis written to {}/ (diagnosis.md, diagnosis.json, disagreement.csv{})\n", o.out,
+             with_plot ? ", diagnosis.png" : "");
+  print(o.as_json ? gbmlab::json_text(reports::to_json(result)) : reports::dem_diagnosis_markdown(result));
+}
 
 fitting::DiagnoseDef diagnose_def(double alpha, const std::vector<std::string>& effects) {
   if (!(alpha > 0 && alpha < 1)) throw_input_error("", 0, "--alpha", "must lie in (0, 1), got {}", alpha);
   return {.alpha = alpha, .candidates = effects};
 }
 
-const std::vector<std::string> kModels{"hb-gsi"};
+const std::vector<std::string> kModels{"hb-gsi", "dem-gbm"};
 
 void run_diagnose(const DiagnoseOptions& o) {
   const auto def = diagnose_def(o.alpha, o.effects);
   require_range(o.confined_ratio, 0, 10, "--confined-ratio");
+  if (o.model == "dem-gbm") return run_dem_diagnose(o, def);
+  if (o.intact.empty()) throw_input_error("", 0, "--intact", "hb-gsi needs the intact-rock lab CSV");
+  if (!o.dem.material.empty()) throw_input_error("", 0, "--material", "only --model dem-gbm takes a material");
   const bool write = !o.out.empty(), with_plot = write && !o.no_plot;
   OutputSet pre(o.out, o.force);
   if (write) {
@@ -61,7 +127,46 @@ struct TrialsOptions {
   unsigned seeds = 10;
   double alpha = 0.05;
   bool force = false, as_json = false;
+  DemOptions dem;
+  std::vector<std::string> effects;
+  std::vector<double> sigma3_MPa{0, 5, 10, 20};
 };
+
+void run_dem_trials(const TrialsOptions& o) {
+  OutputSet pre(o.out, o.force);
+  pre.reserve("confusion.md");
+  pre.reserve("trials.csv");
+  pre.check_writable();
+  InterruptScope interrupt;
+  dem_diagnosis::DemTrialsDef td;
+  td.model = dem_model_def(o.dem, o.effects, o.out, interrupt.flag());
+  td.sigma3_MPa = o.sigma3_MPa;
+  td.trials = o.seeds;
+  td.diagnose = diagnose_def(o.alpha, o.effects);
+  td.diagnose.max_rounds = o.dem.rounds;
+  const auto trials = dem_diagnosis::run_dem_trials(td);
+  if (!ensemble::is_root()) return;
+  std::vector<std::string> effects;
+  for (const auto& t : trials)
+    if (t.truth != "none" && std::find(effects.begin(), effects.end(), t.truth) == effects.end()) effects.push_back(t.truth);
+  std::string csv = "truth,trial_seed,named,named_right,value,estimate,std_err,within_95ci\n";
+  int alarms = 0, none = 0;
+  for (const auto& t : trials) {
+    csv += fmt::format("{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.named, t.named_right ? 1 : 0, t.value, t.estimate, t.std_err,
+                       t.within_ci ? 1 : 0);
+    if (t.truth == "none") ++none, alarms += t.named != "none";
+  }
+  const std::string md = fmt::format(
+      "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds, "
+      "measured data on seeds 1001+ (one specimen per trial); alpha = {}. Rows: the hidden effect; columns: the first "
+      "effect named. False alarms {}/{}.\n\n{}",
+      o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds, o.alpha, alarms, none, dem_diagnosis::dem_confusion_markdown(trials, effects));
+  OutputSet out(o.out, o.force);
+  out.add("confusion.md", md);
+  out.add("trials.csv", csv);
+  out.commit();
+  print(md);
+}
 
 std::string variant_text(const rockmass::TrialVariant& v) {
   std::string noise = v.absolute > 0 && v.relative > 0 ? fmt::format("{} MPa + {:g} % of sigma1", v.absolute, 100 * v.relative)
@@ -76,6 +181,7 @@ std::string variant_text(const rockmass::TrialVariant& v) {
 
 void run_trials(const TrialsOptions& o) {
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
+  if (o.model == "dem-gbm") return run_dem_trials(o);
   std::vector<rockmass::TrialVariant> chosen;
   const auto all = rockmass::trial_variants();
   for (const auto& name : o.variants) {
@@ -132,13 +238,27 @@ void run_trials(const TrialsOptions& o) {
   out.commit();
 }
 
+void add_dem_options(CLI::App* c, DemOptions& o, bool seeds_flag) {
+  c->add_option("--material", o.material, "dem-gbm: the base material TOML")->check(CLI::ExistingFile);
+  c->add_option("--free", o.free, "dem-gbm: base key KEY=LOWER:UPPER, refitted in every model (repeatable)");
+  c->add_option("--set", o.set, "dem-gbm: a material key held at a value, TABLE.KEY=VALUE (repeatable)");
+  c->add_option("--budget", o.budget, "dem-gbm: DEM points for the null and the candidates (default: the minimum)");
+  c->add_option("--size-mm", o.size_mm, "dem-gbm: specimens WIDTHxHEIGHT")->capture_default_str();
+  c->add_option(seeds_flag ? "--seeds,--model-seeds" : "--model-seeds", o.seeds, "dem-gbm: replicate seeds of every point (>= 2: their scatter is the noise)")
+      ->capture_default_str();
+  c->add_option("--max-confinements", o.max_confinements, "dem-gbm: triaxial levels simulated, spread over the file's")
+      ->capture_default_str();
+  c->add_option("--rounds", o.rounds, "dem-gbm: effects added at most (each round runs new designs)")->capture_default_str();
+  c->add_option("--jobs", o.jobs, "dem-gbm: tests at a time, one thread each (default: the cores)");
+}
+
 }  // namespace
 
 void add_diagnose_commands(CLI::App& app) {
   auto o = std::make_shared<DiagnoseOptions>();
   auto* d = app.add_subcommand("diagnose", "Find where a model misses the data, name the missing effect, show the gap shrink");
   d->add_option("--model", o->model, "the model to diagnose")->check(CLI::IsMember(kModels))->capture_default_str();
-  d->add_option("--intact", o->intact, "intact-rock lab CSV (sets sigma_ci, m_i)")->required()->check(CLI::ExistingFile);
+  d->add_option("--intact", o->intact, "hb-gsi: intact-rock lab CSV (sets sigma_ci, m_i)")->check(CLI::ExistingFile);
   d->add_option("--measured", o->measured, "measured rock-mass (damaged) lab CSV")->required()->check(CLI::ExistingFile);
   d->add_option("--effects", o->effects, "candidate effects to try (default: all the model offers)")->delimiter(',');
   d->add_option("--alpha", o->alpha, "family-wise false-alarm rate for accepting an effect")->capture_default_str();
@@ -147,11 +267,17 @@ void add_diagnose_commands(CLI::App& app) {
   d->add_flag("--json", o->as_json, "print JSON (effect, parameters, gap_before, gap_after, ranking)");
   d->add_flag("--force", o->force, "overwrite existing report files");
   d->add_flag("--no-plot", o->no_plot, "no gnuplot picture");
+  add_dem_options(d, o->dem, true);
   d->footer("Effects of hb-gsi: interlock, disturbance, curvature, tension_cutoff, intermediate_stress (true-triaxial "
             "rows). Measurement scatter: a sigma1_sd_MPa column is taken as given (chi-square tests); without one it is "
             "estimated with every fit, sd^2 = sd_abs^2 + (c sigma1)^2, and effects are tested by F tests.\n"
             "Example: gbmlab diagnose --model hb-gsi --intact data/lab/wombeyan_intact.csv "
-            "--measured data/lab/wombeyan_granulated.csv --out /tmp/diagnose");
+            "--measured data/lab/wombeyan_granulated.csv --out /tmp/diagnose\n"
+            "Effects of dem-gbm: boundary_roughness (i_deg, log10_sigma_T_Pa), boundary_friction (phi_b_deg), boundary_damage "
+            "(damage_fraction), grain_size (small_grain_fraction), grain_heterogeneity (bond_strength_cv). Base: --free keys "
+            "(default the boundaries' sigma_b_Pa and c_b_Pa), refitted in every model; every DEM run is kept in --out.\n"
+            "Example: gbmlab diagnose --model dem-gbm --material data/dem/marble_granulated.toml --set "
+            "smooth_joint.phi_b_deg=35 --measured data/lab/wombeyan_granulated.csv --size-mm 6x15 --out runs/dem_diagnosis");
   d->callback([o] { run_diagnose(*o); });
 
   auto t = std::make_shared<TrialsOptions>();
@@ -167,6 +293,11 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_option("--out", t->out, "write confusion.md and trials.csv into this folder");
   tr->add_flag("--force", t->force, "overwrite");
   tr->add_flag("--json", t->as_json, "print every trial as JSON (default: the confusion matrix in Markdown)");
+  add_dem_options(tr, t->dem, false);
+  tr->add_option("--effects", t->effects, "dem-gbm: the effects to hide and to try (default: the catalogue)")->delimiter(',');
+  tr->add_option("--sigma3-MPa", t->sigma3_MPa, "dem-gbm: the confinements of every trial file (0: UCS; tension always)")
+      ->delimiter(',')
+      ->capture_default_str();
   tr->footer("Example: gbmlab diagnose-trials --seeds 20 --out reports/diagnose");
   tr->callback([t] { run_trials(*t); });
 }

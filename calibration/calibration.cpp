@@ -74,6 +74,17 @@ std::vector<Target> read_targets(const fs::path& file, const TargetDef& def) {
 
 std::string FreeKey::label() const { return fmt::format("{}", fmt::join(keys, "+")); }
 
+std::vector<std::string> FreeKey::assignments(double value) const {
+  if (assign) return assign(value);
+  std::vector<std::string> o;
+  for (const auto& key : keys) o.push_back(fmt::format("{}={}", key, value));
+  return o;
+}
+
+bool FreeKey::changes_specimen() const {
+  return std::any_of(keys.begin(), keys.end(), [](const std::string& k) { return k.starts_with("grains.") || k.starts_with("particles."); });
+}
+
 FreeKey parse_free_key(const std::string& text, const fs::path& material, const std::vector<std::string>& base) {
   const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
   if (eq == std::string::npos || colon == std::string::npos)
@@ -161,7 +172,7 @@ double response(const Target& t, const std::map<std::string, json>& by_test) {
 std::vector<std::string> assignments(const CalibrationDef& def, const std::vector<double>& values) {
   auto o = def.overrides;
   for (std::size_t k = 0; k < def.free.size(); ++k)
-    for (const auto& key : def.free[k].keys) o.push_back(fmt::format("{}={}", key, values[k]));
+    for (auto& a : def.free[k].assignments(values[k])) o.push_back(std::move(a));
   return o;
 }
 
@@ -171,9 +182,10 @@ void say(const CalibrationDef& def, const std::string& line) {
 
 // The specimens: one per seed, made with the starting material (the free keys are contact and
 // bond properties: the same packing and grains serve every point, as common random numbers).
-void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned first_seed, unsigned n, double W, double H) {
+void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned first_seed, unsigned n, double W, double H,
+                    const std::vector<std::string>& overrides) {
   std::vector<ensemble::Job> jobs;
-  const auto m = dem::load_material(def.material, def.overrides);
+  const auto m = dem::load_material(def.material, overrides);
   for (unsigned s = first_seed; s < first_seed + n; ++s) {
     const auto folder = dir / fmt::format("seed{}", s);
     if (fs::exists(folder / "specimen.json") && fs::exists(folder / "bonds.csv") && fs::exists(folder / "grain_polygons.csv")) continue;
@@ -194,8 +206,16 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
 // Evaluates points (every seed, every test), through the ensemble; finished tests are kept.
 std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
                                  std::size_t first_index, const std::string& kind, const fs::path& specimens,
-                                 unsigned first_seed, unsigned n_seeds) {
+                                 unsigned first_seed, unsigned n_seeds, double W, double H) {
   const auto need = tests_for(def.targets);
+  const bool per_point = std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
+  auto point_dir = [&](std::size_t p) {
+    return def.out / "evaluations" / fmt::format("{}{:03}", kind == "confirm" ? "confirm" : "e", first_index + p);
+  };
+  auto specimens_of = [&](std::size_t p) { return per_point ? point_dir(p) / "specimens" : specimens; };
+  if (per_point)  // the grains differ from point to point; the seeds (packings) stay common
+    for (std::size_t p = 0; p < points.size(); ++p)
+      make_specimens(def, specimens_of(p), first_seed, n_seeds, W, H, assignments(def, points[p]));
   struct Member {
     std::size_t point;
     unsigned seed;
@@ -207,17 +227,17 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
   for (std::size_t p = 0; p < points.size(); ++p)
     for (unsigned s = first_seed; s < first_seed + n_seeds; ++s)
       for (std::size_t t = 0; t < need.size(); ++t) {
-        const auto dir = def.out / "evaluations" / fmt::format("{}{:03}", kind == "confirm" ? "confirm" : "e", first_index + p) /
-                         fmt::format("seed{}", s) / need[t].name;
+        const auto dir = point_dir(p) / fmt::format("seed{}", s) / need[t].name;
         members.push_back({p, s, t, dir});
         const auto o = assignments(def, points[p]);
+        const auto specimen_dir = specimens_of(p) / fmt::format("seed{}", s);
         jobs.push_back({fmt::format("{} {} seed {} {}", kind, first_index + p, s, need[t].name), [=, &def, &need] {
                           const auto m = dem::load_material(def.material, o);
                           if (fs::exists(dir / "summary.json")) {
                             auto kept = dem::load_lab_summary(dir / "summary.json");
                             if (kept.value("material", std::string()) == m.file) return kept.dump();
                           }
-                          const auto spec = dem::load_specimen(specimens / fmt::format("seed{}", s));
+                          const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
                           fs::create_directories(dir);
                           const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name, 0, 60};
@@ -324,6 +344,14 @@ bool near_any(const std::vector<double>& u, const std::vector<Evaluation>& evals
 
 }  // namespace
 
+std::vector<Evaluation> evaluate_points(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
+                                        std::size_t first_index, const std::string& kind, unsigned first_seed,
+                                        unsigned n_seeds) {
+  const bool per_point = std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
+  if (!per_point) make_specimens(def, def.out / "specimens", first_seed, n_seeds, def.width, def.height, def.overrides);
+  return evaluate(def, points, first_index, kind, def.out / "specimens", first_seed, n_seeds, def.width, def.height);
+}
+
 // ---------------------------------------------------------------- the loop
 
 Calibration calibrate(const CalibrationDef& def) {
@@ -342,11 +370,11 @@ Calibration calibrate(const CalibrationDef& def) {
   Calibration c;
   c.def = def;
   const auto b = bounds_of(def);
-  make_specimens(def, def.out / "specimens", 1, def.seeds, def.width, def.height);
+  make_specimens(def, def.out / "specimens", 1, def.seeds, def.width, def.height, def.overrides);
   std::vector<std::vector<double>> design;
   for (const auto& u : fitting::sobol_unit(n0, d)) design.push_back(values_of(b, u));
   say(def, fmt::format("design: {} points x {} seed(s) x {} test(s)", n0, def.seeds, tests_for(def.targets).size()));
-  c.evaluations = evaluate(def, design, 0, "design", def.out / "specimens", 1, def.seeds);
+  c.evaluations = evaluate(def, design, 0, "design", def.out / "specimens", 1, def.seeds, def.width, def.height);
   auto pick_best = [&] {
     c.best.reset();
     for (std::size_t k = 0; k < c.evaluations.size(); ++k) {
@@ -388,7 +416,7 @@ Calibration calibrate(const CalibrationDef& def) {
     }
     std::vector<std::vector<double>> values;
     for (const auto& u : batch) values.push_back(values_of(b, u));
-    auto fresh = evaluate(def, values, c.evaluations.size(), "refine", def.out / "specimens", 1, def.seeds);
+    auto fresh = evaluate(def, values, c.evaluations.size(), "refine", def.out / "specimens", 1, def.seeds, def.width, def.height);
     for (std::size_t k = 0; k < fresh.size(); ++k) fresh[k].kind = k == 0 && batch.size() == 2 ? "exploit" : batch.size() == 2 ? "explore" : "exploit";
     c.evaluations.insert(c.evaluations.end(), fresh.begin(), fresh.end());
     pick_best();
@@ -449,10 +477,10 @@ Calibration calibrate(const CalibrationDef& def) {
   if (def.confirm_seeds > 0) {
     const double W = def.confirm_width > 0 ? def.confirm_width : def.width, H = def.confirm_height > 0 ? def.confirm_height : def.height;
     const auto dir = def.out / fmt::format("specimens_{:g}x{:g}mm", W * 1e3, H * 1e3);
-    make_specimens(def, dir, def.seeds + 1, def.confirm_seeds, W, H);
+    make_specimens(def, dir, def.seeds + 1, def.confirm_seeds, W, H, def.overrides);
     say(def, fmt::format("confirming the best point on seeds {}-{}, {:g} x {:g} mm", def.seeds + 1, def.seeds + def.confirm_seeds,
                          W * 1e3, H * 1e3));
-    auto conf = evaluate(def, {best.values}, 0, "confirm", dir, def.seeds + 1, def.confirm_seeds);
+    auto conf = evaluate(def, {best.values}, 0, "confirm", dir, def.seeds + 1, def.confirm_seeds, W, H);
     if (!conf.empty()) c.confirmation = conf.front(), c.confirmed = c.confirmation.ok && c.confirmation.worst <= 1;
   }
   c.wall_seconds = elapsed();

@@ -59,7 +59,13 @@ struct FreeKey {
   std::vector<std::string> keys;
   double lower = 0, upper = 0;
   bool log_scale = false;  // bounds a decade or more apart
+  // When set, the assignments a value makes (a key whose TOML value is not the number itself,
+  // e.g. grains.fractions=[f, 1 - f]); else every key = the value.
+  std::function<std::vector<std::string>(double)> assign;
   std::string label() const;
+  std::vector<std::string> assignments(double value) const;
+  // A key that changes the packing or the grains: every point then needs its own specimens.
+  bool changes_specimen() const;
 };
 
 // "KEY[+KEY...]=LOWER:UPPER". Checked against the material: every key must exist and both bounds
@@ -122,6 +128,15 @@ struct Calibration {
   std::vector<std::string> overrides;        // the calibrated values as --set assignments
   double wall_seconds = 0;
 };
+
+// The suites of some points, as the search runs them (other workflows reuse it: the DEM diagnosis):
+// every test the targets need on seeds [first_seed, first_seed + n_seeds), the free keys at the
+// point's values on top of def.overrides, in def.out/evaluations/<kind><index>/; specimens made
+// once in def.out/specimens/ (per point when a free key changes the specimen). Finished tests are
+// kept; a failed run makes its evaluation ok = false with the error.
+std::vector<Evaluation> evaluate_points(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
+                                        std::size_t first_index, const std::string& kind, unsigned first_seed,
+                                        unsigned n_seeds);
 
 // Throws InputError for a budget below the design size, no free key, no target, or a target the
 // tests cannot measure; every DEM failure inside is an evaluation with ok = false.

@@ -46,7 +46,7 @@ std::pair<double, double> GaussianProcess::predict(const std::vector<double>& u)
 }
 
 GaussianProcess fit_gaussian_process(const std::vector<std::vector<double>>& x, const std::vector<double>& y,
-                                     double noise_floor) {
+                                     double noise_floor, double min_length) {
   if (x.size() < 2 || x.size() != y.size()) throw_input_error("", 0, "surrogate", "a surrogate needs at least 2 evaluated points");
   const std::size_t d = x.front().size();
   GaussianProcess gp;
@@ -62,7 +62,7 @@ GaussianProcess fit_gaussian_process(const std::vector<std::vector<double>>& x, 
   // Hyperparameters: log length scales, log signal variance, log noise variance.
   auto unpack = [&](std::span<const double> h, GaussianProcess& g) {
     g.length.resize(d);
-    for (std::size_t k = 0; k < d; ++k) g.length[k] = std::exp(std::clamp(h[k], std::log(0.03), std::log(10.0)));
+    for (std::size_t k = 0; k < d; ++k) g.length[k] = std::exp(std::clamp(h[k], std::log(min_length), std::log(10.0)));
     g.signal_var = std::exp(std::clamp(h[d], std::log(1e-3), std::log(1e3)));
     g.noise_var = std::exp(std::clamp(h[d + 1], std::log(noise_floor), std::log(1.0)));
   };
@@ -76,13 +76,22 @@ GaussianProcess fit_gaussian_process(const std::vector<std::vector<double>>& x, 
   auto best = minimize_simplex(nll, h0, std::vector<double>(d + 2, 1.0), 1e-6, 3000);
   for (double l0 : {0.2, 1.5}) {  // other starts: short and long correlation
     std::vector<double> h = h0;
-    for (std::size_t k = 0; k < d; ++k) h[k] = std::log(l0);
+    for (std::size_t k = 0; k < d; ++k) h[k] = std::log(std::max(l0, min_length));
     auto r = minimize_simplex(nll, h, std::vector<double>(d + 2, 1.0), 1e-6, 3000);
     if (r.f < best.f) best = r;
   }
   unpack(best.x, gp);
   condition(gp, ys);
   return gp;
+}
+
+std::vector<double> GaussianProcess::loo_residuals() const {
+  const auto n = L.rows();
+  const Eigen::MatrixXd K_inv = L.transpose().triangularView<Eigen::Upper>().solve(
+      L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n)));
+  std::vector<double> r(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) r[static_cast<std::size_t>(i)] = -alpha(i) / K_inv(i, i) * scale;
+  return r;
 }
 
 }  // namespace gbmlab::fitting

@@ -24,11 +24,17 @@ struct GaussianProcess {
 
   // Mean and standard deviation of the latent response (noise excluded) at u.
   std::pair<double, double> predict(const std::vector<double>& u) const;
+  // Leave-one-out residuals (prediction without point i - y_i), in closed form:
+  // alpha_i / [K^-1]_ii (Rasmussen & Williams 2006, eq. 5.12). Their RMS is how far off the
+  // surrogate is where it has not seen a run, the training points' own noise included.
+  std::vector<double> loo_residuals() const;
 };
 
 // Needs at least 2 points. noise_floor: the smallest noise variance allowed, relative to the
-// responses' variance (a deterministic response still gets a little jitter).
+// responses' variance (a deterministic response still gets a little jitter). min_length: the
+// shortest length scale allowed; a response that jumps between neighbouring points (a DEM peak
+// whose failure path changes) is then scatter for the noise variance, not a wiggle to follow.
 GaussianProcess fit_gaussian_process(const std::vector<std::vector<double>>& x, const std::vector<double>& y,
-                                     double noise_floor = 1e-6);
+                                     double noise_floor = 1e-6, double min_length = 0.03);
 
 }  // namespace gbmlab::fitting

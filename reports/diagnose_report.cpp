@@ -18,17 +18,6 @@ using rockmass::HbGsiModel;
 
 std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
 
-// The parameters of the effects a fit switched on (those not fixed), plus the base ones.
-nlohmann::json fitted_parameters(const fitting::FitResult& fit) {
-  nlohmann::json out = nlohmann::json::object();
-  // The covariance of fixed parameters is zero; that is how a fit marks what it held.
-  for (std::size_t k = 0; k < fit.names.size(); ++k) {
-    if (fit.covariance_ok && fit.covariance[k * fit.names.size() + k] == 0.0) continue;
-    out[fit.names[k]] = {{"value", number_or_null(fit.values[k])}, {"std_err", number_or_null(fit.std_err[k])}};
-  }
-  return out;
-}
-
 // An observation with the sigma the diagnosis used (given, or from its estimated error model).
 fitting::Observation as_tested(const HbGsiDiagnosis& r, std::size_t k) {
   auto o = r.observations[k];

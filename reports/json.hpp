@@ -15,4 +15,7 @@ nlohmann::json number_or_null(const std::optional<double>& value);
 // {"converged", "message", "n", "rms_MPa", "r2", "parameters": {name: {"value", "std_err"}}}
 nlohmann::json fit_to_json(const fitting::FitResult& fit);
 
+// The parameters a fit did not hold fixed: {name: {"value", "std_err"}}.
+nlohmann::json fitted_parameters(const fitting::FitResult& fit);
+
 }  // namespace gbmlab::reports

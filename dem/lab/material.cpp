@@ -248,6 +248,12 @@ std::string material_toml(const std::filesystem::path& path, const std::vector<s
   return out.str();
 }
 
+std::optional<double> material_number(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                                      const std::string& key) {
+  const auto root = toml::parse(material_toml(path, overrides), path.string());
+  return root.at_path(key).value<double>();
+}
+
 MaterialDef load_material(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   return parse_material(read_file(path), path.string(), overrides);
 }

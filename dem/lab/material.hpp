@@ -52,6 +52,11 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
 // The material file's TOML with the overrides applied (a calibrated material to ship).
 std::string material_toml(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 
+// The number a key ("smooth_joint.c_b_Pa") holds after the overrides; none when the key is absent
+// or not a number (the starting value of a free key).
+std::optional<double> material_number(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                                      const std::string& key);
+
 // The joint definition a grain-boundary pair (radii R_A, R_B) gets: stiffness inherited from the
 // linear contact and parallel bond it replaces, times the material's factor (Bahrani et al. 3.4).
 JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, double thickness, double nx, double ny);

@@ -43,3 +43,33 @@ TEST_CASE("surrogate: a Gaussian process reproduces a smooth response and knows 
   const auto smooth = fit_gaussian_process(xs, noisy);
   CHECK(smooth.noise_var * smooth.scale * smooth.scale > 0.01);
 }
+
+TEST_CASE("surrogate: the closed-form leave-one-out residuals equal refitting without each point") {
+  auto f = [](const std::vector<double>& u) { return 5 + std::cos(4 * u[0]) + u[1]; };
+  const auto xs = sobol_unit(10, 2);
+  std::vector<double> ys;
+  for (std::size_t i = 0; i < xs.size(); ++i) ys.push_back(f(xs[i]) + 0.05 * std::sin(17.0 * static_cast<double>(i)));  // some noise
+  const auto gp = fit_gaussian_process(xs, ys, 1e-4);
+  const auto loo = gp.loo_residuals();
+  REQUIRE(loo.size() == xs.size());
+  auto k = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    double r2 = 0;
+    for (std::size_t d = 0; d < a.size(); ++d) r2 += std::pow((a[d] - b[d]) / gp.length[d], 2);
+    return gp.signal_var * std::exp(-0.5 * r2);
+  };
+  for (std::size_t i = 0; i < xs.size(); ++i) {  // the same hyperparameters, point i left out
+    std::vector<std::size_t> rest;
+    for (std::size_t j = 0; j < xs.size(); ++j)
+      if (j != i) rest.push_back(j);
+    const auto m = static_cast<Eigen::Index>(rest.size());
+    Eigen::MatrixXd K(m, m);
+    Eigen::VectorXd r(m), kv(m);
+    for (Eigen::Index a = 0; a < m; ++a) {
+      for (Eigen::Index b = 0; b < m; ++b) K(a, b) = k(xs[rest[a]], xs[rest[b]]) + (a == b ? gp.noise_var : 0.0);
+      r(a) = ys[rest[a]] / gp.scale - gp.mean;
+      kv(a) = k(xs[i], xs[rest[a]]);
+    }
+    const double pred = (gp.mean + kv.dot(K.ldlt().solve(r))) * gp.scale;
+    CHECK(loo[i] == doctest::Approx(pred - ys[i]).epsilon(1e-6));
+  }
+}

@@ -1,0 +1,5 @@
+add_library(gbmlab_dem_diagnosis dem_gbm.cpp)
+add_library(gbmlab::dem_diagnosis ALIAS gbmlab_dem_diagnosis)
+target_include_directories(gbmlab_dem_diagnosis PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(gbmlab_dem_diagnosis PUBLIC cxx_std_20)
+target_link_libraries(gbmlab_dem_diagnosis PUBLIC gbmlab::calibration gbmlab::fitting gbmlab::rockmass PRIVATE gbmlab::dem_lab gbmlab::warnings)

@@ -1,0 +1,592 @@
+#include "dem_diagnosis/dem_gbm.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "common/error.hpp"
+#include "dem/lab/material.hpp"
+#include "fitting/design.hpp"
+#include "fitting/roots.hpp"
+
+namespace gbmlab::dem_diagnosis {
+namespace fs = std::filesystem;
+using calibration::FreeKey;
+
+namespace {
+
+// A key's value <-> its fit coordinate (log10 for log-scaled keys: Ceres steps in decades).
+double to_fit(const FreeKey& k, double v) { return k.log_scale ? std::log10(v) : v; }
+double from_fit(const FreeKey& k, double p) { return k.log_scale ? std::pow(10.0, p) : p; }
+fitting::DesignBound bound_of(const FreeKey& k) { return {k.lower, k.upper, k.log_scale}; }
+
+FreeKey key(std::string name, double lower, double upper, bool log_scale = false) {
+  FreeKey k;
+  k.keys = {std::move(name)};
+  k.lower = lower, k.upper = upper, k.log_scale = log_scale;
+  return k;
+}
+
+// Coefficient of variation of Weibull factors of modulus m: sqrt(G(1 + 2/m) / G(1 + 1/m)^2 - 1).
+double weibull_cv(double m) { return std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1); }
+
+double weibull_modulus_for_cv(double cv) {
+  if (cv <= weibull_cv(1000)) return cv <= 0 ? 0 : 1000;
+  const auto r = fitting::find_root([cv](double log_m) { return weibull_cv(std::exp(log_m)) - cv; }, std::log(0.5), std::log(1000.0));
+  return std::exp(r.x);
+}
+
+std::string group_of(const std::string& response) {
+  if (response == "sigma_t_MPa") return "tension";
+  if (response == "UCS_MPa") return "ucs";
+  return "triaxial";
+}
+
+std::size_t design_size(std::size_t d) { return std::max<std::size_t>(2 * d + 2, 6); }
+
+}  // namespace
+
+std::vector<std::string> effect_names() {
+  return {"boundary_roughness", "boundary_friction", "boundary_damage", "grain_size", "grain_heterogeneity"};
+}
+
+std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<std::string>& overrides,
+                                   const std::vector<std::string>& names) {
+  const auto m = dem::load_material(material, overrides);
+  const auto all = effect_names();
+  for (const auto& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end())
+      throw_input_error("", 0, "--effects", "'{}' is not in the dem-gbm catalogue ({})", n, fmt::join(all, ", "));
+  const auto wanted = [&](const std::string& n) { return names.empty() || std::find(names.begin(), names.end(), n) != names.end(); };
+  auto refuse = [&](const std::string& effect, const std::string& why) {
+    throw_input_error(m.file, 0, "--effects", "{} cannot apply to this material: {}", effect, why);
+  };
+  std::vector<DemEffect> out;
+  const double phi_b = m.joint.phi_b_deg;
+  if (wanted("boundary_roughness")) {
+    if (m.joint.roughness) refuse("boundary_roughness", "its grain boundaries are rough already (smooth_joint.roughness)");
+    if (m.joint.psi_deg != 0) refuse("boundary_roughness", "rough boundaries dilate by i; the material sets psi_deg");
+    const double i_max = std::min(45.0, 89.0 - phi_b);
+    if (i_max < 5) refuse("boundary_roughness", fmt::format("phi_b = {} deg leaves no room for an asperity angle", phi_b));
+    out.push_back({"boundary_roughness", "rough grain boundaries: Patton's phi_r + i below sigma_T, sheared through above it",
+                   "unbonded boundaries slide at phi_b + i and open by tan i per unit slip while the normal stress is "
+                   "below sigma_T; above it the asperities are sheared and the boundary slides at phi_b with the "
+                   "asperities' cohesion",
+                   {{key("smooth_joint.roughness.i_deg", 0, i_max), "i_deg", "deg", 0},
+                    {key("smooth_joint.roughness.sigma_T_Pa", 1e7, 1e9, true), "log10_sigma_T_Pa", "log10 Pa", 9}}});
+  }
+  if (wanted("boundary_friction")) {
+    if (m.joint.roughness) refuse("boundary_friction", "rough boundaries slide at phi_r + i, not phi_b");
+    const double upper = std::min(phi_b + 45, 85.0);
+    if (upper - phi_b < 5) refuse("boundary_friction", fmt::format("phi_b = {} deg leaves no room above it", phi_b));
+    out.push_back({"boundary_friction", "an apparent grain-boundary friction angle above the base (Bahrani et al.'s 75 deg)",
+                   "the grain boundaries' bonded shear strength and unbonded sliding both follow a higher friction angle",
+                   {{key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b}}});
+  }
+  if (wanted("boundary_damage")) {
+    if (m.joint.damage_fraction > 0) refuse("boundary_damage", "smooth_joint.damage_fraction is set already");
+    out.push_back({"boundary_damage", "grain boundaries broken before the test (heating damage)",
+                   "a fraction of the grain boundaries carries no bond from the start: the specimen is weaker in "
+                   "tension and unconfined, less so once confinement closes the broken boundaries",
+                   {{key("smooth_joint.damage_fraction", 0, 0.8), "damage_fraction", "-", 0}}});
+  }
+  if (wanted("grain_size")) {
+    if (m.grain_diameters.size() != 2) refuse("grain_size", "it needs exactly two grain diameters");
+    auto k = key("grains.fractions", 0.1, 0.9);
+    k.assign = [](double f) { return std::vector<std::string>{fmt::format("grains.fractions=[{}, {}]", f, 1 - f)}; };
+    out.push_back({"grain_size", "the split between the two grain sizes",
+                   fmt::format("the {} fraction of the smaller grains changes how many boundaries a crack path meets",
+                               m.split_by_number ? "number" : "area"),
+                   {{k, "small_grain_fraction", "-", m.grain_fractions.front()}}});
+  }
+  if (wanted("grain_heterogeneity")) {
+    if (m.weibull_modulus > 0) refuse("grain_heterogeneity", "parallel_bond.weibull_modulus is set already");
+    auto k = key("parallel_bond.weibull_modulus", 0, 0.6);
+    k.assign = [](double cv) {
+      return std::vector<std::string>{fmt::format("parallel_bond.weibull_modulus={}", weibull_modulus_for_cv(cv))};
+    };
+    out.push_back({"grain_heterogeneity", "spread of the intra-grain bond strengths (a Weibull modulus)",
+                   "weak bonds inside grains break first and scatter the damage through the grains",
+                   {{k, "bond_strength_cv", "-", 0}}});
+  }
+  return out;
+}
+
+std::string response_name(const fitting::Observation& o) {
+  if (o.group == "tension") return "sigma_t_MPa";
+  if (o.group == "ucs") return "UCS_MPa";
+  return fmt::format("sigma1_MPa@{:g}", o.x);
+}
+
+std::size_t minimum_budget(std::size_t base_keys, const std::vector<DemEffect>& effects) {
+  std::size_t n = design_size(base_keys);
+  for (const auto& e : effects) n += design_size(base_keys + e.parameters.size());
+  return n;
+}
+
+// ---------------------------------------------------------------- the model
+
+struct DemGbmModel::Subspace {
+  std::vector<std::size_t> active;       // effect indices
+  std::vector<std::size_t> dims;         // their positions in the parameter vector (base first)
+  std::vector<FreeKey> keys;             // per dim
+  calibration::CalibrationDef cal;
+  std::vector<calibration::Evaluation> evaluations;
+  std::vector<std::vector<double>> trained_u;   // unit coordinates of every training point
+  std::vector<std::map<std::string, double>> trained_y;
+  std::vector<fitting::GaussianProcess> gp;     // per response
+  std::string name;
+};
+
+DemGbmModel::DemGbmModel(DemModelDef def) : def_(std::move(def)) {
+  if (def_.free.empty()) throw_input_error("", 0, "--free", "no free base key: the null model needs its refitted parameters");
+  if (def_.seeds < 2)
+    throw_input_error("", 0, "--seeds", "at least 2: the seed-to-seed scatter (the noise of a simulated response) is estimated from them");
+  if (def_.responses.empty()) throw_input_error("", 0, "--measured", "no response to simulate");
+  effects_ = dem_effects(def_.material, def_.overrides, def_.effects);
+  if (effects_.empty()) throw_input_error("", 0, "--effects", "no candidate effect");
+  for (const auto& k : def_.free) {
+    const auto v = dem::material_number(def_.material, def_.overrides, k.keys.front());
+    if (!v) throw_input_error(def_.material.string(), 0, k.keys.front(), "a free key must be set in the material (its starting value)");
+    if (*v < k.lower || *v > k.upper)
+      throw_input_error(def_.material.string(), 0, k.keys.front(), "the material's {} lies outside the free bounds [{}, {}]", *v,
+                        k.lower, k.upper);
+    base_initial_.push_back(to_fit(k, *v));
+  }
+  const std::size_t need = minimum_budget(def_.free.size(), effects_);
+  if (def_.budget == 0) def_.budget = need;
+  if (def_.budget < need)
+    throw_input_error("", 0, "--budget",
+                      "{} DEM points cannot hold the designs of the null and {} candidates with {} free base keys: at least {} "
+                      "(max(2 d + 2, 6) points per model of d parameters)",
+                      def_.budget, effects_.size(), def_.free.size(), need);
+  per_design_extra_ = (def_.budget - need) / (1 + effects_.size());
+}
+
+DemGbmModel::~DemGbmModel() = default;
+
+std::vector<fitting::Parameter> DemGbmModel::base_parameters() const {
+  std::vector<fitting::Parameter> p;
+  for (std::size_t k = 0; k < def_.free.size(); ++k) {
+    const auto& f = def_.free[k];
+    const std::string name = f.log_scale ? fmt::format("log10({})", f.label()) : f.label();
+    p.push_back({name, base_initial_[k], to_fit(f, f.lower), to_fit(f, f.upper), false});
+  }
+  return p;
+}
+
+std::vector<fitting::Effect> DemGbmModel::effects() const {
+  std::vector<fitting::Effect> out;
+  for (const auto& e : effects_) {
+    fitting::Effect f{e.name, e.meaning, {}};
+    for (const auto& p : e.parameters) {
+      const double lo = to_fit(p.key, p.key.lower), hi = to_fit(p.key, p.key.upper);
+      f.parameters.push_back({p.name, p.absent, lo, hi, {lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo)}, p.unit});
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+namespace {
+std::vector<std::size_t> active_of(const std::vector<DemEffect>& effects, std::size_t nb, std::span<const double> p) {
+  std::vector<std::size_t> active;
+  std::size_t at = nb;
+  for (std::size_t e = 0; e < effects.size(); ++e) {
+    bool on = false;
+    for (const auto& q : effects[e].parameters) {
+      const double span = to_fit(q.key, q.key.upper) - to_fit(q.key, q.key.lower);
+      if (std::abs(p[at++] - q.absent) > 1e-9 * span) on = true;
+    }
+    if (on) active.push_back(e);
+  }
+  return active;
+}
+}  // namespace
+
+std::vector<std::string> DemGbmModel::overrides_of(std::span<const double> parameters) const {
+  auto o = def_.overrides;
+  for (std::size_t k = 0; k < def_.free.size(); ++k)
+    for (auto& a : def_.free[k].assignments(from_fit(def_.free[k], parameters[k]))) o.push_back(std::move(a));
+  std::size_t at = def_.free.size();
+  for (std::size_t e : active_of(effects_, def_.free.size(), parameters)) {
+    at = def_.free.size();
+    for (std::size_t f = 0; f < e; ++f) at += effects_[f].parameters.size();
+    for (const auto& q : effects_[e].parameters)
+      for (auto& a : q.key.assignments(from_fit(q.key, parameters[at++]))) o.push_back(std::move(a));
+  }
+  return o;
+}
+
+DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& active) const {
+  std::lock_guard lock(mutex_);
+  if (auto it = subspaces_.find(active); it != subspaces_.end()) return *it->second;
+  auto s = std::make_unique<Subspace>();
+  s->active = active;
+  const std::size_t nb = def_.free.size();
+  for (std::size_t k = 0; k < nb; ++k) s->dims.push_back(k), s->keys.push_back(def_.free[k]);
+  std::vector<std::string> names;
+  for (std::size_t e : active) {
+    std::size_t at = nb;
+    for (std::size_t f = 0; f < e; ++f) at += effects_[f].parameters.size();
+    for (const auto& q : effects_[e].parameters) s->dims.push_back(at++), s->keys.push_back(q.key);
+    names.push_back(effects_[e].name);
+  }
+  s->name = names.empty() ? "null" : fmt::format("{}", fmt::join(names, "+"));
+  s->cal.material = def_.material;
+  s->cal.overrides = def_.overrides;
+  s->cal.free = s->keys;
+  s->cal.targets = def_.responses;
+  s->cal.width = def_.width, s->cal.height = def_.height;
+  s->cal.seeds = def_.seeds;
+  s->cal.jobs = def_.jobs;
+  s->cal.out = def_.out / "runs" / s->name;
+  s->cal.stop = def_.stop;
+  s->cal.log = def_.log;
+  const std::size_t d = s->keys.size();
+  // The design: the material as given first (the null), then a Sobol sequence over the box.
+  std::vector<std::vector<double>> points;
+  const std::size_t n = design_size(d) + per_design_extra_;
+  if (active.empty()) {
+    std::vector<double> given;
+    for (std::size_t k = 0; k < nb; ++k) given.push_back(from_fit(def_.free[k], base_initial_[k]));
+    points.push_back(given);
+  }
+  for (const auto& u : fitting::sobol_unit(n - points.size(), d)) {
+    std::vector<double> v;
+    for (std::size_t k = 0; k < d; ++k) v.push_back(fitting::to_value(bound_of(s->keys[k]), u[k]));
+    points.push_back(v);
+  }
+  // The same packings for every model (common random numbers): the null's specimens, copied.
+  const auto null_specimens = def_.out / "runs" / "null" / "specimens";
+  if (!active.empty() && fs::exists(null_specimens) && !fs::exists(s->cal.out / "specimens")) {
+    fs::create_directories(s->cal.out);
+    fs::copy(null_specimens, s->cal.out / "specimens", fs::copy_options::recursive);
+  }
+  if (def_.log) def_.log(fmt::format("dem-gbm: {} model, {} points x {} seeds", s->name, points.size(), def_.seeds));
+  s->evaluations = calibration::evaluate_points(s->cal, points, 0, "design", 1, def_.seeds);
+  if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
+  // Training: its own points and those of every model it contains (the effects absent there).
+  auto absorb = [&](const Subspace& from) {
+    for (const auto& e : from.evaluations) {
+      if (!e.ok) continue;
+      std::vector<double> u(d);
+      for (std::size_t k = 0; k < d; ++k) {
+        const auto it = std::find(from.dims.begin(), from.dims.end(), s->dims[k]);
+        double v;
+        if (it != from.dims.end()) {
+          v = e.values[static_cast<std::size_t>(it - from.dims.begin())];
+        } else {  // absent in that model
+          std::size_t at = nb;
+          const DemEffectParameter* q = nullptr;
+          for (const auto& eff : effects_)
+            for (const auto& par : eff.parameters)
+              if (at++ == s->dims[k]) q = &par;
+          v = from_fit(q->key, q->absent);
+        }
+        u[k] = fitting::to_unit(bound_of(s->keys[k]), v);
+      }
+      s->trained_u.push_back(u);
+      s->trained_y.push_back(e.responses);
+    }
+  };
+  absorb(*s);
+  for (const auto& [other_active, other] : subspaces_)
+    if (std::includes(active.begin(), active.end(), other_active.begin(), other_active.end())) absorb(*other);
+  if (s->trained_u.size() < 3)
+    throw NumericalFailure(fmt::format("dem-gbm {} model: fewer than three design points ran; see {}/evaluations/ for the failures",
+                                       s->name, s->cal.out.string()));
+  // No wiggle shorter than the design's spacing: below it a DEM response is scatter.
+  const double spacing = std::pow(static_cast<double>(s->trained_u.size()), -1.0 / static_cast<double>(d));
+  for (const auto& t : def_.responses) {
+    std::vector<double> y;
+    for (const auto& r : s->trained_y) y.push_back(r.at(t.name));
+    s->gp.push_back(fitting::fit_gaussian_process(s->trained_u, y, 1e-4, spacing));
+  }
+  auto& ref = *s;
+  subspaces_.emplace(active, std::move(s));
+  return ref;
+}
+
+void DemGbmModel::build() const {
+  subspace({});
+  for (std::size_t e = 0; e < effects_.size(); ++e) subspace({e});
+}
+
+std::size_t DemGbmModel::dem_points() const {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [a, s] : subspaces_) n += s->evaluations.size();
+  return n;
+}
+
+bool DemGbmModel::predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
+                          std::span<double> responses) const {
+  const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
+  std::vector<double> u(s.dims.size());
+  for (std::size_t k = 0; k < u.size(); ++k)
+    u[k] = std::clamp(fitting::to_unit(bound_of(s.keys[k]), from_fit(s.keys[k], parameters[s.dims[k]])), -0.05, 1.05);
+  std::map<std::string, double> at;
+  for (std::size_t t = 0; t < def_.responses.size(); ++t) at[def_.responses[t].name] = s.gp[t].predict(u).first;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const auto it = at.find(response_name(observations[i]));
+    if (it == at.end()) return false;
+    responses[i] = it->second;
+  }
+  return true;
+}
+
+std::map<std::string, double> DemGbmModel::seed_cv() const {
+  const auto& s = subspace({});
+  std::map<std::string, double> sum;
+  std::map<std::string, std::size_t> n;
+  for (const auto& e : s.evaluations) {
+    if (!e.ok) continue;
+    for (const auto& [name, mean] : e.responses)
+      if (mean != 0) sum[group_of(name)] += std::pow(e.spread.at(name) / mean, 2), ++n[group_of(name)];
+  }
+  std::map<std::string, double> cv;
+  for (const auto& [g, v] : sum) cv[g] = std::sqrt(v / static_cast<double>(n[g]));
+  return cv;
+}
+
+std::map<std::string, double> DemGbmModel::surrogate_error() const {
+  std::lock_guard lock(mutex_);
+  std::map<std::string, double> ss;
+  std::size_t n = 0;
+  for (const auto& [active, s] : subspaces_) {
+    for (std::size_t t = 0; t < def_.responses.size(); ++t)
+      for (double r : s->gp[t].loo_residuals()) ss[def_.responses[t].name] += r * r;
+    n += s->trained_u.size();
+  }
+  for (auto& [name, v] : ss) v = std::sqrt(v / static_cast<double>(n));
+  return ss;
+}
+
+std::map<std::string, double> DemGbmModel::simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
+                                                    const std::string& label) const {
+  const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
+  auto cal = s.cal;
+  cal.out = def_.out / "runs" / label;
+  std::vector<double> v;
+  for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
+  const auto e = calibration::evaluate_points(cal, {v}, 0, "point", first_seed, n_seeds);
+  if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
+  if (!e.front().ok) throw NumericalFailure(fmt::format("{}: {}", label, e.front().error));
+  return e.front().responses;
+}
+
+// ---------------------------------------------------------------- observations and noise
+
+std::vector<fitting::Observation> dem_observations(const rockmass::LabData& measured, std::size_t max_confinements,
+                                                   std::vector<std::size_t>* not_simulated) {
+  std::vector<double> levels;
+  for (const auto& p : measured.points)
+    if (p.test == rockmass::TestKind::triaxial) levels.push_back(p.sigma3_MPa);
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  std::set<double> chosen;
+  const std::size_t m = std::min(max_confinements, levels.size());
+  for (std::size_t k = 0; k < m; ++k) chosen.insert(levels[m == 1 ? levels.size() - 1 : k * (levels.size() - 1) / (m - 1)]);
+  std::vector<fitting::Observation> out;
+  bool ucs = false;
+  for (const auto& p : measured.points) {
+    fitting::Observation o;
+    o.line = p.line, o.x = p.sigma3_MPa;
+    if (p.sd_MPa) o.sigma = *p.sd_MPa, o.sigma_given = true;
+    if (p.test == rockmass::TestKind::tension) {
+      o.group = "tension", o.value = -p.sigma3_MPa, o.label = "tension";
+    } else if (p.test == rockmass::TestKind::ucs) {
+      o.group = "ucs", o.value = p.sigma1_MPa, o.label = "ucs", ucs = true;
+    } else if (chosen.count(p.sigma3_MPa)) {
+      o.group = "triaxial", o.value = p.sigma1_MPa, o.label = fmt::format("triaxial sigma3={:g}", p.sigma3_MPa);
+    } else {
+      if (not_simulated) not_simulated->push_back(p.line);
+      continue;
+    }
+    out.push_back(o);
+  }
+  if (not_simulated)
+    for (const auto& p : measured.true_triaxial) not_simulated->push_back(p.line);
+  if (out.empty())
+    throw_input_error(measured.file, 0, "test",
+                      "no row the 2D DEM can simulate (tension, ucs, or triaxial with sigma2 = sigma3); {} true-triaxial rows "
+                      "need a 3D model",
+                      measured.true_triaxial.size());
+  if (!ucs) throw_input_error(measured.file, 0, "test", "no ucs row: the confined range is measured from the UCS");
+  return out;
+}
+
+void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations) {
+  const auto cv = model.seed_cv();
+  const auto loo = model.surrogate_error();
+  for (auto& o : observations) {
+    const double lab = o.sigma_given ? o.sigma : 0;
+    const double c = cv.count(o.group) ? cv.at(o.group) : 0;
+    const double y = std::abs(o.value);
+    const double var = std::pow(c * y, 2) + std::pow(loo.at(response_name(o)), 2) + lab * lab;
+    o.sigma = std::max(std::sqrt(var), 1e-3 * y + 1e-6);
+    o.sigma_given = true;
+  }
+}
+
+namespace {
+std::vector<calibration::Target> responses_of(const std::vector<fitting::Observation>& obs) {
+  std::vector<calibration::Target> t;
+  for (const auto& o : obs) {
+    const auto name = response_name(o);
+    if (std::none_of(t.begin(), t.end(), [&](const auto& x) { return x.name == name; }))
+      t.push_back({name, o.value, 1, o.group == "triaxial" ? o.x : 0, fmt::format("line {}", o.line)});
+  }
+  return t;
+}
+
+fitting::DiagnoseDef serial(fitting::DiagnoseDef d) {
+  d.parallel = false;  // the DEM runs are the parallel part; a model built on first use is built once
+  return d;
+}
+
+std::size_t largest_candidate(const std::vector<DemEffect>& effects) {
+  std::size_t k = 0;
+  for (const auto& e : effects) k = std::max(k, e.parameters.size());
+  return k;
+}
+}  // namespace
+
+DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef def) {
+  const auto start = std::chrono::steady_clock::now();
+  DemDiagnosis out;
+  out.observations = dem_observations(measured, def.max_confinements, &out.not_simulated);
+  def.model.responses = responses_of(out.observations);
+  const DemGbmModel model(def.model);  // every check before any run
+  const std::size_t k = def.model.free.size() + largest_candidate(model.catalogue());
+  if (out.observations.size() < k + 2)
+    throw_input_error(measured.file, 0, "rows",
+                      "{} rows the DEM can simulate cannot discriminate with {} free parameters in the largest candidate: at "
+                      "least {}",
+                      out.observations.size(), k, k + 2);
+  model.build();
+  set_noise(model, out.observations);
+  out.diagnosis = fitting::diagnose(model, out.observations, serial(def.diagnose));
+  out.catalogue = model.catalogue();
+  out.seed_cv = model.seed_cv();
+  out.surrogate_error_MPa = model.surrogate_error();
+  out.final_overrides = model.overrides_of(out.diagnosis.final_fit.values);
+  double ucs = 0;
+  std::size_t n_ucs = 0;
+  for (const auto& o : out.observations)
+    if (o.group == "ucs") ucs += o.value, ++n_ucs;
+  out.ucs_MPa = ucs / static_cast<double>(n_ucs);
+  out.confined_threshold_MPa = def.confined_ratio * out.ucs_MPa;
+  double before = 0, after = 0, all_before = 0, all_after = 0;
+  const auto& obs = out.observations;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double b = std::pow(out.diagnosis.base_responses[i] - obs[i].value, 2);
+    const double a = std::pow(out.diagnosis.final_responses[i] - obs[i].value, 2);
+    all_before += b, all_after += a;
+    if (obs[i].group == "triaxial" && obs[i].x > out.confined_threshold_MPa) before += b, after += a, ++out.confined_n;
+  }
+  if (out.confined_n) {
+    out.confined_gap_before_MPa = std::sqrt(before / static_cast<double>(out.confined_n));
+    out.confined_gap_after_MPa = std::sqrt(after / static_cast<double>(out.confined_n));
+  }
+  out.gap_before_MPa = std::sqrt(all_before / static_cast<double>(obs.size()));
+  out.gap_after_MPa = std::sqrt(all_after / static_cast<double>(obs.size()));
+  out.dem_points = model.dem_points();
+  out.seeds = def.model.seeds;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+// ---------------------------------------------------------------- trials
+
+std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
+  if (def.trials < 1) throw_input_error("", 0, "--seeds", "at least one trial per effect");
+  // The observation set every trial file has: one tension, one UCS, one row per confinement.
+  std::vector<fitting::Observation> shape;
+  shape.push_back({"tension", "tension", 0, 0, 1});
+  shape.push_back({"ucs", "ucs", 0, 0, 1});
+  for (double s3 : def.sigma3_MPa) {
+    if (!(s3 >= 0)) throw_input_error("", 0, "--sigma3-MPa", "confining stresses must not be negative, got {}", s3);
+    if (s3 > 0) shape.push_back({fmt::format("triaxial sigma3={:g}", s3), "triaxial", s3, 0, 1});
+  }
+  auto md = def.model;
+  md.responses = responses_of(shape);
+  const DemGbmModel model(md);
+  const std::size_t k = md.free.size() + largest_candidate(model.catalogue());
+  if (shape.size() < k + 2)
+    throw_input_error("", 0, "--sigma3-MPa", "{} responses cannot discriminate {} parameters: give more confinements", shape.size(), k);
+  model.build();
+  const auto given = fitting::given_parameters(model);
+  std::vector<DemTrial> out;
+  std::vector<std::string> truths{"none"};
+  for (const auto& e : model.catalogue()) truths.push_back(e.name);
+  for (const auto& truth : truths)
+    for (unsigned t = 1; t <= def.trials; ++t) {
+      DemTrial trial;
+      trial.truth = truth, trial.seed = 1000 + t;
+      auto p = given;
+      std::string param;
+      std::size_t at = md.free.size();
+      for (const auto& e : model.catalogue()) {
+        if (e.name == truth) {
+          // The hidden value: from 40 % to 90 % of the way from absent to the far bound.
+          const auto& q = e.parameters.front();
+          const double lo = to_fit(q.key, q.key.lower), hi = to_fit(q.key, q.key.upper);
+          const double far = std::abs(hi - q.absent) > std::abs(lo - q.absent) ? hi : lo;
+          const double frac = 0.4 + 0.5 * (def.trials > 1 ? (t - 1.0) / (def.trials - 1.0) : 0.5);
+          p[at] = q.absent + frac * (far - q.absent);
+          trial.value = p[at];
+          param = truth + "." + q.name;  // as the engine names an effect's parameter
+        }
+        at += e.parameters.size();
+      }
+      const auto r = model.simulate(p, trial.seed, 1, fmt::format("trial_{}_{}", truth, t));
+      auto obs = shape;
+      for (auto& o : obs) o.value = r.at(response_name(o));
+      set_noise(model, obs);
+      const auto d = fitting::diagnose(model, obs, serial(def.diagnose));
+      trial.named = d.added.empty() ? "none" : d.added.front();
+      trial.named_right = trial.named == truth;
+      if (truth != "none") {
+        const auto& f = d.final_fit;
+        const auto it = std::find(f.names.begin(), f.names.end(), param);
+        if (it != f.names.end()) {
+          const auto i = static_cast<std::size_t>(it - f.names.begin());
+          trial.estimate = f.values[i], trial.std_err = f.std_err[i];
+          trial.within_ci = trial.named_right && std::abs(trial.estimate - trial.value) <= 1.96 * trial.std_err;
+        }
+      }
+      if (md.log)
+        md.log(fmt::format("dem-gbm trial {} {}: named {}{}", truth, t, trial.named,
+                           truth == "none" ? "" : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
+                                                              trial.estimate, trial.std_err)));
+      out.push_back(trial);
+    }
+  return out;
+}
+
+std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects) {
+  std::vector<std::string> cols{"none"};
+  cols.insert(cols.end(), effects.begin(), effects.end());
+  std::string md = fmt::format("| hidden \\ named | {} | named right | parameter in its 95 % interval |\n|---|", fmt::join(cols, " | "));
+  for (std::size_t c = 0; c < cols.size() + 2; ++c) md += "---:|";
+  md += "\n";
+  for (const auto& truth : cols) {
+    std::map<std::string, int> named;
+    int n = 0, right = 0, ci = 0;
+    for (const auto& t : trials)
+      if (t.truth == truth) ++n, ++named[t.named], right += t.named_right, ci += t.within_ci;
+    if (n == 0) continue;
+    md += "| " + truth + " |";
+    for (const auto& c : cols) md += fmt::format(" {} |", named[c]);
+    md += fmt::format(" {}/{} | {} |\n", right, n, truth == "none" ? std::string("-") : fmt::format("{}/{}", ci, n));
+  }
+  return md;
+}
+
+}  // namespace gbmlab::dem_diagnosis

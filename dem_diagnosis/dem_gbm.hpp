@@ -1,0 +1,186 @@
+#pragma once
+// The grain-based DEM as a diagnosable model (fitting/discrepancy.hpp): where do virtual tests and
+// lab data disagree, which grain-scale mechanism is missing, how much of the gap does it close.
+// The seed paper's step 4 automated: the granulated marble calibrated on E, sigma_t and UCS with
+// phi_b = 35 deg misses the confined strength; Bahrani et al. raised phi_b to 75 deg by hand.
+//
+// Base parameters: free material keys (the calibration's, e.g. smooth_joint.c_b_Pa), refitted in
+// the null and in every candidate; log-scaled keys are fitted as log10 of their value.
+// Effects (each with its absent value; catalogue below) switch on grain-scale mechanisms through
+// the material TOML. Responses: sigma_t of a tension row, the UCS of a ucs row, sigma1 of a
+// triaxial row at its sigma3 (biaxial virtual tests; at most max_confinements levels, the rows
+// at other levels are reported as not simulated) [MPa].
+//
+// A DEM suite costs minutes, so the fits run on surrogates: for the null and for every candidate,
+// a Sobol design over its parameters (the null's points, with the effect absent, join every
+// candidate's), each point a suite on the same specimens and seeds (common random numbers),
+// Gaussian processes of every response. The noise of an observation is estimated, not assumed:
+// sd^2 = (cv y)^2 + sd_surrogate^2 + sd_lab^2, with cv the seed-to-seed coefficient of variation
+// pooled per test kind over the null design's replicate seeds (the measured specimen is one draw
+// of that scatter), sd_surrogate the RMS leave-one-out error of that response's surrogates over
+// every model built (the model's own seed noise and where the surrogate has not seen a run), and
+// sd_lab a row's sigma1_sd_MPa. Every test of every point is kept on disk
+// (calibration::evaluate_points): an interrupted diagnosis resumes without redoing a run.
+//
+// Catalogue (parameter, absent value; mechanism):
+//   boundary_roughness   rough grain boundaries, Patton with the asperities sheared above sigma_T
+//                        (dem/engine/models/rough_joint.hpp), phi_r = the base phi_b:
+//                        i_deg (0), sigma_T_Pa (1e9, never sheared at these stresses)
+//   boundary_friction    the paper's fix: an apparent friction angle phi_b above the base (base)
+//   boundary_damage      grain boundaries unbonded before the test (heating damage): fraction (0)
+//   grain_size           the number fraction of the smaller grains (the base's)
+//   grain_heterogeneity  intra-grain bond strengths x Weibull factors of mean 1: their coefficient
+//                        of variation (0)
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "calibration/calibration.hpp"
+#include "fitting/discrepancy.hpp"
+#include "fitting/surrogate.hpp"
+#include "rockmass/lab_data.hpp"
+
+namespace gbmlab::dem_diagnosis {
+
+struct DemEffectParameter {
+  calibration::FreeKey key;  // the TOML key(s) and the bounds
+  std::string name, unit;
+  double absent = 0;
+};
+
+struct DemEffect {
+  std::string name;
+  std::string meaning;    // one line of physics
+  std::string mechanism;  // what it does at the grain scale, in words, for the report
+  std::vector<DemEffectParameter> parameters;
+};
+
+std::vector<std::string> effect_names();
+
+// The catalogue for a material, restricted to `names` (empty: every effect). InputError for a
+// name not in the catalogue or an effect the material cannot take (rough boundaries already, one
+// grain size, heterogeneous bonds already, a friction with no room above it).
+std::vector<DemEffect> dem_effects(const std::filesystem::path& material, const std::vector<std::string>& overrides,
+                                   const std::vector<std::string>& names);
+
+// The responses an observation set needs: "sigma_t_MPa", "UCS_MPa", "sigma1_MPa@<sigma3>".
+std::string response_name(const fitting::Observation& o);
+
+struct DemModelDef {
+  std::filesystem::path material;
+  std::vector<std::string> overrides;         // --set, before the free keys
+  std::vector<calibration::FreeKey> free;     // base parameters
+  std::vector<std::string> effects;           // empty: the whole catalogue
+  std::vector<calibration::Target> responses; // what the surrogates model (values unused)
+  std::size_t budget = 0;                     // DEM points for the null and the round-1 candidates; 0: the minimum
+  double width = 0.01, height = 0.025;        // specimens [m]
+  unsigned seeds = 2;                         // replicate seeds of every point (>= 2: the scatter is estimated)
+  int jobs = 0;
+  std::filesystem::path out;                  // runs/ under it
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(const std::string&)> log;
+};
+
+// Points per design of d parameters: max(2 d + 2, 6); the budget must hold them all.
+std::size_t minimum_budget(std::size_t base_keys, const std::vector<DemEffect>& effects);
+
+class DemGbmModel : public fitting::DiscrepancyModel {
+public:
+  // Checks everything (keys, bounds, budget) before any run. Designs run on first use (the null
+  // and the candidates with build()).
+  explicit DemGbmModel(DemModelDef def);
+  ~DemGbmModel() override;
+  std::string name() const override { return "dem-gbm"; }
+  std::vector<fitting::Parameter> base_parameters() const override;
+  std::vector<fitting::Effect> effects() const override;
+  bool predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
+               std::span<double> responses) const override;
+
+  // Runs the designs of the null and of every single candidate (the diagnosis' first round).
+  void build() const;
+  // Seed-to-seed coefficient of variation per test kind (tension | ucs | triaxial), pooled over
+  // the null design; and per response the RMS leave-one-out error of the surrogates built so far.
+  std::map<std::string, double> seed_cv() const;
+  std::map<std::string, double> surrogate_error() const;
+  // A vector of values (base keys then effect parameters, as in the parameter vector) as the
+  // material overrides it stands for.
+  std::vector<std::string> overrides_of(std::span<const double> parameters) const;
+  const std::vector<DemEffect>& catalogue() const { return effects_; }
+  const DemModelDef& def() const { return def_; }
+  std::size_t dem_points() const;  // suites run (or kept) so far
+  // Runs one point on other seeds (the measured data of a hidden-effect trial, a confirmation).
+  std::map<std::string, double> simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
+                                         const std::string& label) const;
+
+private:
+  struct Subspace;
+  Subspace& subspace(const std::vector<std::size_t>& active) const;
+  DemModelDef def_;
+  std::vector<DemEffect> effects_;
+  std::vector<double> base_initial_;  // in fit coordinates
+  std::size_t per_design_extra_ = 0;
+  mutable std::mutex mutex_;
+  mutable std::map<std::vector<std::size_t>, std::unique_ptr<Subspace>> subspaces_;
+};
+
+struct DemDiagnoseDef {
+  DemModelDef model;
+  fitting::DiagnoseDef diagnose{.max_rounds = 1};  // 1 here: every further round runs new designs
+  std::size_t max_confinements = 4;   // triaxial levels simulated, spread over the file's
+  double confined_ratio = 0.08;       // the confined range: sigma3 > ratio x the measured UCS
+};
+
+struct DemDiagnosis {
+  std::vector<fitting::Observation> observations;
+  std::vector<std::size_t> not_simulated;  // lines of rows at levels not simulated
+  fitting::Diagnosis diagnosis;
+  std::vector<DemEffect> catalogue;
+  std::map<std::string, double> seed_cv;
+  std::map<std::string, double> surrogate_error_MPa;  // per response
+  std::vector<std::string> final_overrides;  // the final model as material overrides
+  double ucs_MPa = 0, confined_threshold_MPa = 0;
+  std::size_t confined_n = 0;
+  double confined_gap_before_MPa = 0, confined_gap_after_MPa = 0, gap_before_MPa = 0, gap_after_MPa = 0;
+  std::size_t dem_points = 0;
+  unsigned seeds = 0;
+  double wall_seconds = 0;
+};
+
+// Observations from a lab file, the rows the DEM can simulate: tension, ucs and up to
+// max_confinements triaxial levels. InputError naming the file when none is left (only
+// true-triaxial rows, say) or no ucs row (the confined range is relative to it).
+std::vector<fitting::Observation> dem_observations(const rockmass::LabData& measured, std::size_t max_confinements,
+                                                   std::vector<std::size_t>* not_simulated = nullptr);
+
+// The sigmas the workflow tests with (see the header comment); needs build().
+void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations);
+
+DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef def);
+
+// ---------------------------------------------------------------- hidden-effect trials
+
+struct DemTrialsDef {
+  DemModelDef model;                  // its responses are set from sigma3_MPa
+  std::vector<double> sigma3_MPa{0, 5, 10, 20};  // 0: a UCS test; tension always
+  unsigned trials = 5;                // per effect, plus as many with no effect
+  fitting::DiagnoseDef diagnose{.max_rounds = 1};
+};
+
+struct DemTrial {
+  std::string truth, named;          // "none" when no effect
+  double value = 0, estimate = 0, std_err = 0;  // the effect's first parameter
+  bool named_right = false, within_ci = false;
+  unsigned seed = 0;
+};
+
+// "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
+// model does not use (1000 + trial), then the diagnosis on them. The designs are built once.
+std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
+std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects);
+
+}  // namespace gbmlab::dem_diagnosis

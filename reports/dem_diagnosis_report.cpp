@@ -1,0 +1,178 @@
+#include "reports/dem_diagnosis_report.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "common/csv.hpp"
+#include "common/json_text.hpp"
+#include "reports/json.hpp"
+
+namespace gbmlab::reports {
+namespace {
+
+using dem_diagnosis::DemDiagnosis;
+
+std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
+double z(double pred, const fitting::Observation& o) { return (pred - o.value) / o.sigma; }
+double shrink(const DemDiagnosis& d) {
+  return d.confined_gap_before_MPa > 0 ? 1 - d.confined_gap_after_MPa / d.confined_gap_before_MPa : 0;
+}
+
+const dem_diagnosis::DemEffect* effect(const DemDiagnosis& d, const std::string& name) {
+  for (const auto& e : d.catalogue)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const DemDiagnosis& r) {
+  using nlohmann::json;
+  const auto& d = r.diagnosis;
+  json rounds = json::array();
+  for (const auto& round : d.rounds) {
+    json ranking = json::array();
+    for (const auto& s : round.ranking)
+      ranking.push_back({{"effect", s.effect}, {"delta_chi2", number_or_null(s.delta_chi2)}, {"extra_parameters", s.extra},
+                         {"p_value", number_or_null(s.p_value)}, {"delta_aicc", number_or_null(s.delta_aicc)},
+                         {"delta_bic", number_or_null(s.delta_bic)}, {"significant", s.significant},
+                         {"parameters", fitted_parameters(s.fit)}});
+    json ranges = json::array();
+    for (const auto& g : round.where.ranges)
+      ranges.push_back({{"group", g.group}, {"sigma3_from_MPa", g.x_from}, {"sigma3_to_MPa", g.x_to}, {"n", g.n}, {"mean_z", g.mean_z}});
+    rounds.push_back({{"active", round.active}, {"null_chi2", round.null_chi2}, {"disagreeing_ranges", ranges},
+                      {"trend_z_per_MPa", round.where.trend_slope}, {"trend_t", round.where.trend_t}, {"ranking", ranking},
+                      {"chosen", round.chosen ? json(*round.chosen) : json(nullptr)}});
+  }
+  json points = json::array();
+  for (std::size_t k = 0; k < r.observations.size(); ++k) {
+    const auto& o = r.observations[k];
+    points.push_back({{"label", o.label}, {"group", o.group}, {"sigma3_MPa", o.x}, {"measured_MPa", o.value}, {"sigma_MPa", o.sigma},
+                      {"base_MPa", d.base_responses[k]}, {"base_z", z(d.base_responses[k], o)}, {"final_MPa", d.final_responses[k]},
+                      {"final_z", z(d.final_responses[k], o)}, {"line", o.line}});
+  }
+  json mechanism = json::array();
+  for (const auto& name : d.added)
+    if (const auto* e = effect(r, name)) mechanism.push_back({{"effect", name}, {"mechanism", e->mechanism}});
+  return {{"model", d.model},
+          {"effect", d.added.empty() ? json(nullptr) : json(d.added.front())},
+          {"effects_added", d.added},
+          {"mechanism", mechanism},
+          {"parameters", fitted_parameters(d.final_fit)},
+          {"final_overrides", r.final_overrides},
+          {"gap_before", r.gap_before_MPa},
+          {"gap_after", r.gap_after_MPa},
+          {"gap_units", "MPa (RMS of simulation - measurement over the simulated rows; sigma_t for tension rows)"},
+          {"confined",
+           {{"sigma3_threshold_MPa", r.confined_threshold_MPa}, {"n", r.confined_n}, {"gap_before_MPa", r.confined_gap_before_MPa},
+            {"gap_after_MPa", r.confined_gap_after_MPa}, {"shrink_fraction", shrink(r)}}},
+          {"rounds", rounds},
+          {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
+          {"points", points},
+          {"rows_not_simulated", r.not_simulated},
+          {"noise",
+           {{"form", "sd^2 = (cv y)^2 + sd_surrogate^2 + sd_lab^2: cv pooled per test kind over the null design's seeds, sd_surrogate the RMS leave-one-out error of the surrogates"},
+            {"seed_cv", r.seed_cv},
+            {"surrogate_error_MPa", r.surrogate_error_MPa},
+            {"seeds", r.seeds}}},
+          {"dem_points", r.dem_points},
+          {"wall_time_s", r.wall_seconds},
+          {"verdict", d.verdict}};
+}
+
+std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
+  const auto& d = r.diagnosis;
+  std::string out = "# Diagnosis: the grain-based DEM against the measured data\n\n";
+  out += d.added.empty() ? "**No mechanism added: " + d.verdict + "**\n\n"
+                         : fmt::format("**Added {}: RMS gap {} -> {} MPa; confined range {} -> {} MPa (-{:.0f} %).**\n\n",
+                                       fmt::join(d.added, ", "), g4(r.gap_before_MPa), g4(r.gap_after_MPa),
+                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), 100 * shrink(r));
+  for (const auto& name : d.added)
+    if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
+  if (!d.added.empty()) out += "\n";
+  out += fmt::format("{} DEM points ({} seeds each, {:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
+                     "of variation {}), the surrogates' leave-one-out error and a row's sigma1_sd_MPa.\n\n",
+                     r.dem_points, r.seeds, r.wall_seconds, [&] {
+                       std::string s;
+                       for (const auto& [g, cv] : r.seed_cv) s += fmt::format("{}{} {:.1f} %", s.empty() ? "" : ", ", g, 100 * cv);
+                       return s;
+                     }());
+  if (!r.not_simulated.empty())
+    out += fmt::format("Rows not simulated (other confinement levels, true-triaxial rows): lines {}.\n\n", fmt::join(r.not_simulated, ", "));
+  out += "| gap (RMS of simulation - measurement) | before | after |\n|---|---:|---:|\n";
+  out += fmt::format("| all simulated rows (MPa) | {} | {} |\n", g4(r.gap_before_MPa), g4(r.gap_after_MPa));
+  out += fmt::format("| confined, sigma3 > {} MPa (n = {}) | {} | {} |\n\n", g4(r.confined_threshold_MPa), r.confined_n,
+                     g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa));
+  out += "## Where the base simulation disagrees (z = (simulation - data) / sigma)\n\n";
+  for (const auto& g : d.base_where.groups)
+    out += fmt::format("- {}: n = {}, mean z = {:+.2f}, {} beyond |z| > 2\n", g.group, g.n, g.mean_z, g.beyond_noise);
+  for (const auto& rg : d.base_where.ranges)
+    out += fmt::format("- {} at sigma3 {}–{} MPa: {} rows {} (mean z = {:+.1f})\n", rg.group, g4(rg.x_from), g4(rg.x_to), rg.n,
+                       rg.mean_z < 0 ? "under-predicted" : "over-predicted", rg.mean_z);
+  out += fmt::format("- trend of z with sigma3: {:+.3g} per MPa (t = {:.1f})\n\n", d.base_where.trend_slope, d.base_where.trend_t);
+  for (std::size_t k = 0; k < d.rounds.size(); ++k) {
+    const auto& round = d.rounds[k];
+    out += fmt::format("## Round {} (model: {})\n\n| effect | delta chi2 | extra | p | delta AICc | delta BIC | significant | fitted |\n"
+                       "|---|---:|---:|---:|---:|---:|:-:|---|\n",
+                       k + 1, round.active.empty() ? std::string("base") : fmt::format("base + {}", fmt::join(round.active, " + ")));
+    for (const auto& s : round.ranking) {
+      std::string fitted;
+      for (std::size_t q = 0; q < s.fit.names.size(); ++q)
+        if (s.fit.names[q].rfind(s.effect + ".", 0) == 0)
+          fitted += fmt::format("{} = {} ± {}; ", s.fit.names[q].substr(s.effect.size() + 1), g4(s.fit.values[q]), g4(s.fit.std_err[q]));
+      out += fmt::format("| {}{} | {} | {} | {:.2g} | {} | {} | {} | {} |\n", s.effect,
+                         round.chosen && *round.chosen == s.effect ? " ⟵ chosen" : "", g4(s.delta_chi2), s.extra, s.p_value,
+                         g4(s.delta_aicc), g4(s.delta_bic), s.significant ? "yes" : "no", fitted);
+    }
+    out += "\n";
+  }
+  out += "## Per row\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t k = 0; k < r.observations.size(); ++k) {
+    const auto& o = r.observations[k];
+    out += fmt::format("| {} | {} | {} | {} | {} | {:+.1f} | {} | {:+.1f} |\n", o.label, g4(o.x), g4(o.value), g4(o.sigma),
+                       g4(d.base_responses[k]), z(d.base_responses[k], o), g4(d.final_responses[k]), z(d.final_responses[k], o));
+  }
+  out += fmt::format("\nThe final model as material overrides: `{}`\n", fmt::join(r.final_overrides, "` `"));
+  return out;
+}
+
+std::vector<std::string> dem_diagnosis_report_files(bool with_plot) {
+  std::vector<std::string> f{"diagnosis.md", "diagnosis.json", "disagreement.csv", "diagnosis.gp"};
+  if (with_plot) f.push_back("diagnosis.png");
+  return f;
+}
+
+void add_dem_diagnosis_report(OutputSet& out, const DemDiagnosis& r, bool with_plot) {
+  out.add("diagnosis.md", dem_diagnosis_markdown(r));
+  out.add("diagnosis.json", gbmlab::json_text(to_json(r)) + "\n");
+  std::string csv = csv_line({"row", "group", "sigma3_MPa", "measured_MPa", "sigma_MPa", "base_MPa", "final_MPa", "line"});
+  for (std::size_t k = 0; k < r.observations.size(); ++k) {
+    const auto& o = r.observations[k];
+    csv += csv_line({o.label, o.group, csv_number(o.x), csv_number(o.value), csv_number(o.sigma),
+                     csv_number(r.diagnosis.base_responses[k]), csv_number(r.diagnosis.final_responses[k]), std::to_string(o.line)});
+  }
+  out.add("disagreement.csv", csv);
+  const std::string added = r.diagnosis.added.empty() ? std::string("nothing added") : fmt::format("{}", fmt::join(r.diagnosis.added, " + "));
+  out.add("diagnosis.gp", fmt::format(R"(# gnuplot script written by gbmlab diagnose --model dem-gbm; re-run with `gnuplot diagnosis.gp` here.
+if (!exists("suffix")) suffix = ''
+set terminal pngcairo size 1000,700 font 'Sans,11'
+set output 'diagnosis.png'.suffix
+set datafile separator ','
+set xlabel 'σ_3 (MPa)'
+set ylabel 'σ_1 at peak (MPa)'
+set key left top box opaque
+set grid
+set title 'DEM diagnosis: lab data, base simulation and base + {}' noenhanced
+comp(c) = strcol(2) eq "tension" ? NaN : c
+plot 'disagreement.csv' skip 1 using 3:(comp($4)):5 with yerrorbars pt 7 ps 1.2 lc rgb '#333333' title 'lab (± σ used)', \
+     '' skip 1 using 3:(comp($6)) with linespoints pt 4 lw 2 lc rgb '#c0392b' title 'base simulation', \
+     '' skip 1 using 3:(comp($7)) with linespoints pt 6 lw 2 lc rgb '#27ae60' title 'final simulation'
+unset output
+)",
+                                      added));
+  if (with_plot) out.reserve("diagnosis.png");
+}
+
+}  // namespace gbmlab::reports

@@ -1,0 +1,25 @@
+#pragma once
+// The report of a DEM-level diagnosis (dem_diagnosis/dem_gbm.hpp), in the envelope diagnosis'
+// shape: where the simulation misses the lab data (per test, per confinement range, the trend),
+// the candidate mechanisms ranked with their fitted parameters, the gap before and after (RMS and
+// per point), the mechanism in words, and a picture of lab data, base and final simulation.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/output_files.hpp"
+#include "dem_diagnosis/dem_gbm.hpp"
+
+namespace gbmlab::reports {
+
+// {"model", "effect", "effects_added", "gap_before", "gap_after", "confined", "points", "rounds",
+//  "ranking", "parameters", "final_overrides", "noise", "dem_points", "wall_time_s", "verdict"}
+nlohmann::json to_json(const dem_diagnosis::DemDiagnosis& d);
+std::string dem_diagnosis_markdown(const dem_diagnosis::DemDiagnosis& d);
+
+std::vector<std::string> dem_diagnosis_report_files(bool with_plot);
+// diagnosis.md, diagnosis.json, disagreement.csv, diagnosis.gp and (with_plot) diagnosis.png.
+void add_dem_diagnosis_report(OutputSet& out, const dem_diagnosis::DemDiagnosis& d, bool with_plot);
+
+}  // namespace gbmlab::reports

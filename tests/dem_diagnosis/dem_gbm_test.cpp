@@ -1,0 +1,150 @@
+// The DEM-level diagnosis: the catalogue and its refusals before any run, the rows the DEM can
+// simulate, the effects' TOML mappings in closed form, and one tiny hidden-effect trial per effect
+// on coarse specimens that must name its effect.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
+#include "common/error.hpp"
+#include "dem/lab/material.hpp"
+#include "dem_diagnosis/dem_gbm.hpp"
+
+using namespace gbmlab;
+using namespace gbmlab::dem_diagnosis;
+
+namespace {
+const std::string kGranulated = GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml";
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const DemEffect& find(const std::vector<DemEffect>& c, const std::string& name) {
+  for (const auto& e : c)
+    if (e.name == name) return e;
+  throw std::runtime_error("no " + name);
+}
+
+// Coarse particles and small grains: a tiny specimen with enough grains, seconds per test.
+const std::vector<std::string> kCoarse{"smooth_joint.phi_b_deg=35", "particles.R_min_m=0.2e-3", "grains.diameters_m=[0.8e-3, 1.6e-3]"};
+
+DemModelDef tiny(const std::string& out, const std::vector<std::string>& effects) {
+  DemModelDef d;
+  d.material = kGranulated;
+  d.overrides = kCoarse;
+  d.free.push_back(calibration::parse_free_key("smooth_joint.c_b_Pa=1e5:5e7", d.material, d.overrides));
+  d.effects = effects;
+  d.width = 0.005, d.height = 0.012;
+  d.seeds = 2;
+  d.out = std::filesystem::temp_directory_path() / "gbmlab_tests" / out;
+  return d;
+}
+}  // namespace
+
+TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too small a budget or one seed are errors before any run") {
+  CHECK(error_of([] { dem_effects(kGranulated, {}, {"asperity_magic"}); }).find("not in the dem-gbm catalogue") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.roughness.i_deg=10"}, {"boundary_roughness"}); })
+            .find("rough already") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.phi_b_deg=88"}, {"boundary_friction"}); }).find("no room") !=
+        std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"grains.diameters_m=[1e-3]", "grains.fractions=[1]"}, {"grain_size"}); })
+            .find("two grain diameters") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"parallel_bond.weibull_modulus=3"}, {"grain_heterogeneity"}); })
+            .find("set already") != std::string::npos);
+  auto d = tiny("dem_gbm_refusals", {"boundary_damage", "boundary_friction"});
+  d.responses = {{"UCS_MPa", 1, 1, 0, ""}};
+  d.budget = 17;  // null 6 + two candidates of 2 parameters, 6 each = 18
+  CHECK(error_of([&] { DemGbmModel m(d); }).find("at least 18") != std::string::npos);
+  CHECK(minimum_budget(1, dem_effects(kGranulated, kCoarse, {"boundary_damage", "boundary_friction"})) == 18);
+  d.budget = 0, d.seeds = 1;
+  CHECK(error_of([&] { DemGbmModel m(d); }).find("at least 2") != std::string::npos);
+  d.seeds = 2;
+  d.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=1e6:5e7", d.material, d.overrides)};  // the material's 0.5 MPa is outside
+  CHECK(error_of([&] { DemGbmModel m(d); }).find("outside the free bounds") != std::string::npos);
+  CHECK(!std::filesystem::exists(d.out / "runs"));  // nothing ran
+}
+
+TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error naming the file") {
+  const auto lab = rockmass::parse_lab_csv(
+      "test,sigma3_MPa,sigma1_MPa\ntension,-0.5,0\nucs,0,20\ntriaxial,1,30\ntriaxial,2,40\ntriaxial,5,60\ntriaxial,10,90\ntriaxial,20,120\n",
+      "lab.csv");
+  std::vector<std::size_t> skipped;
+  const auto obs = dem_observations(lab, 3, &skipped);
+  REQUIRE(obs.size() == 5);  // tension, ucs and 3 of the 5 levels: first, middle, last
+  CHECK(obs[0].group == "tension");
+  CHECK(obs[0].value == doctest::Approx(0.5));
+  CHECK(response_name(obs[0]) == "sigma_t_MPa");
+  CHECK(response_name(obs[1]) == "UCS_MPa");
+  CHECK(obs[2].x == 1);
+  CHECK(obs[3].x == 5);
+  CHECK(obs[4].x == 20);
+  CHECK(response_name(obs[4]) == "sigma1_MPa@20");
+  CHECK(skipped == std::vector<std::size_t>{5, 7});
+  const auto polyaxial = rockmass::parse_lab_csv("test,sigma3_MPa,sigma2_MPa,sigma1_MPa\ntriaxial,5,10,80\ntriaxial,5,20,90\n", "tt.csv");
+  CHECK(error_of([&] { dem_observations(polyaxial, 4); }).find("tt.csv: test: no row the 2D DEM can simulate") != std::string::npos);
+  const auto no_ucs = rockmass::parse_lab_csv("test,sigma3_MPa,sigma1_MPa\ntriaxial,5,60\ntriaxial,10,90\n", "c.csv");
+  CHECK(error_of([&] { dem_observations(no_ucs, 4); }).find("no ucs row") != std::string::npos);
+}
+
+TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its absent value") {
+  const auto c = dem_effects(kGranulated, kCoarse, {});
+  REQUIRE(c.size() == effect_names().size());
+  for (const auto& e : c)  // both corners of every effect's box are materials the reader accepts
+    for (const bool upper : {false, true}) {
+      auto o = kCoarse;
+      for (const auto& p : e.parameters)
+        for (auto& a : p.key.assignments(upper ? p.key.upper : p.key.lower)) o.push_back(a);
+      CHECK_NOTHROW(dem::load_material(kGranulated, o));
+    }
+  // Heterogeneity: the coefficient of variation becomes a Weibull modulus with that CV,
+  // sqrt(G(1 + 2/m) / G(1 + 1/m)^2 - 1) (m = 3.714 for 0.3).
+  const auto& h = find(c, "grain_heterogeneity").parameters.front();
+  const auto a = h.key.assignments(0.3).front();
+  const double m = std::stod(a.substr(a.find('=') + 1));
+  CHECK(std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1) == doctest::Approx(0.3).epsilon(1e-6));
+  CHECK(m == doctest::Approx(3.714).epsilon(1e-3));
+  CHECK(h.key.assignments(0).front() == "parallel_bond.weibull_modulus=0");
+  // Grain size: two fractions summing to 1; a key that changes the specimen.
+  const auto& g = find(c, "grain_size").parameters.front();
+  CHECK(g.key.assignments(0.3).front() == "grains.fractions=[0.3, 0.7]");
+  CHECK(g.key.changes_specimen());
+  CHECK(g.absent == 0.5);
+  // Friction: absent at the base phi_b; roughness absent at i = 0, its sigma_T fitted in decades.
+  CHECK(find(c, "boundary_friction").parameters.front().absent == 35);
+  const auto& r = find(c, "boundary_roughness").parameters;
+  CHECK(r[0].absent == 0);
+  CHECK(r[1].key.log_scale);
+  CHECK(r[1].absent == 9);
+}
+
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden boundary damage, and nothing where there is none") {
+  DemTrialsDef t;
+  t.model = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction"});
+  std::filesystem::remove_all(t.model.out);
+  t.sigma3_MPa = {0, 3, 10};
+  t.trials = 1;
+  const auto trials = run_dem_trials(t);
+  REQUIRE(trials.size() == 3);  // none, then the catalogue's order: friction, damage
+  auto of = [&](const std::string& truth) {
+    for (const auto& x : trials)
+      if (x.truth == truth) return x;
+    throw std::runtime_error("no trial of " + truth);
+  };
+  CHECK(of("none").named == "none");
+  const auto damage = of("boundary_damage");
+  CHECK(damage.named == "boundary_damage");
+  // Recovered to within a quarter of its box (0-0.8); its 95 % interval is too narrow on so few,
+  // so noisy tests (0.61 +- 0.024 for 0.52): scripts/dem_trials.sh reports the coverage.
+  CHECK(std::abs(damage.estimate - damage.value) < 0.2);
+  MESSAGE("damage ", damage.value, " estimated ", damage.estimate, " +- ", damage.std_err, "; friction named ", of("boundary_friction").named);
+  // One round only: no model with both effects was built.
+  CHECK(!std::filesystem::exists(t.model.out / "runs" / "boundary_friction+boundary_damage"));
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "null" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+}
