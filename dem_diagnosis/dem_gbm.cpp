@@ -61,7 +61,12 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
   for (const auto& n : names)
     if (std::find(all.begin(), all.end(), n) == all.end())
       throw_input_error("", 0, "--effects", "'{}' is not in the dem-gbm catalogue ({})", n, fmt::join(all, ", "));
-  const auto wanted = [&](const std::string& n) { return names.empty() || std::find(names.begin(), names.end(), n) != names.end(); };
+  // By default every effect but grain_size: its points cannot share specimens (new grains at every
+  // point), so its surrogate follows the packings' scatter and names itself on data with no
+  // effect (2 of 5 such trials, reports/dem_diagnosis/trials/); it is tried when asked for.
+  const auto wanted = [&](const std::string& n) {
+    return names.empty() ? n != "grain_size" : std::find(names.begin(), names.end(), n) != names.end();
+  };
   auto refuse = [&](const std::string& effect, const std::string& why) {
     throw_input_error(m.file, 0, "--effects", "{} cannot apply to this material: {}", effect, why);
   };

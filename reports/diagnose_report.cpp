@@ -44,31 +44,7 @@ nlohmann::json error_model_json(const fitting::ErrorModel& m, std::size_t n) {
 nlohmann::json to_json(const HbGsiDiagnosis& r) {
   using nlohmann::json;
   const auto& d = r.diagnosis;
-  json rounds = json::array();
-  for (const auto& round : d.rounds) {
-    json ranking = json::array();
-    for (const auto& s : round.ranking)
-      ranking.push_back({{"effect", s.effect},
-                         {"delta_chi2", number_or_null(s.delta_chi2)},
-                         {"extra_parameters", s.extra},
-                         {"p_value", number_or_null(s.p_value)},
-                         {"F", s.F > 0 ? json(s.F) : json(nullptr)},
-                         {"delta_aicc", number_or_null(s.delta_aicc)},
-                         {"delta_bic", number_or_null(s.delta_bic)},
-                         {"significant", s.significant},
-                         {"parameters", fitted_parameters(s.fit)}});
-    json ranges = json::array();
-    for (const auto& g : round.where.ranges)
-      ranges.push_back({{"group", g.group}, {"sigma3_from_MPa", g.x_from}, {"sigma3_to_MPa", g.x_to}, {"n", g.n},
-                        {"mean_z", g.mean_z}});
-    rounds.push_back({{"active", round.active},
-                      {"null_chi2", round.null_chi2},
-                      {"disagreeing_ranges", ranges},
-                      {"trend_z_per_MPa", round.where.trend_slope},
-                      {"trend_t", round.where.trend_t},
-                      {"ranking", ranking},
-                      {"chosen", round.chosen ? json(*round.chosen) : json(nullptr)}});
-  }
+  const json rounds = rounds_json(d);
   json points = json::array();
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
     const auto o = as_tested(r, k);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fitting/discrepancy.hpp"
 #include "fitting/least_squares.hpp"
 
 namespace gbmlab::reports {
@@ -17,5 +18,9 @@ nlohmann::json fit_to_json(const fitting::FitResult& fit);
 
 // The parameters a fit did not hold fixed: {name: {"value", "std_err"}}.
 nlohmann::json fitted_parameters(const fitting::FitResult& fit);
+
+// The rounds of a diagnosis: per round the active effects, the null's chi2, where it disagrees,
+// and the candidates ranked with their scores and fitted parameters.
+nlohmann::json rounds_json(const fitting::Diagnosis& d);
 
 }  // namespace gbmlab::reports

@@ -157,6 +157,30 @@ TEST_CASE("cli: diagnose names the effects as JSON, and refuses unknown models a
   CHECK(only["ranking"].size() == 1);
 }
 
+TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {
+  const auto dir = scratch("cli_dem_gbm_refusals");
+  const std::string base = "diagnose --model dem-gbm --material " GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml --out " +
+                           dir.string() + " --measured ";
+  const std::string lab = kData + "wombeyan_granulated.csv";
+  std::ofstream(dir / "polyaxial.csv") << "test,sigma3_MPa,sigma2_MPa,sigma1_MPa\ntriaxial,5,10,80\ntriaxial,5,20,90\n";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {lab + " --effects boundary_friction,wobble", "'wobble' is not in the dem-gbm catalogue"},
+      {(dir / "polyaxial.csv").string(), "polyaxial.csv: test: no row the 2D DEM can simulate"},
+      {lab + " --budget 10", "--budget: 10 DEM points cannot hold the designs"},
+      {lab + " --seeds 1", "--seeds: at least 2"},
+      {lab + " --set smooth_joint.phi_b_deg=88 --effects boundary_friction", "boundary_friction cannot apply to this material"},
+      {lab + " --free smooth_joint.c_b_Pa=1e6:5e7", "outside the free bounds"},
+      {lab + " --intact " + lab, "dem-gbm takes --material (the base), not --intact"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = gbmlab(base + args);
+    INFO(args);
+    CHECK(r.code == 1);
+    CHECK(r.out.find(message) != std::string::npos);
+  }
+  CHECK(!std::filesystem::exists(dir / "runs"));  // no run started
+}
+
 TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose read unchanged") {
   const auto dir = scratch("cli_suite");
   const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "

@@ -3,6 +3,7 @@
 // on coarse specimens that must name its effect.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -94,8 +95,12 @@ TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error
 }
 
 TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its absent value") {
-  const auto c = dem_effects(kGranulated, kCoarse, {});
+  const auto c = dem_effects(kGranulated, kCoarse, effect_names());
   REQUIRE(c.size() == effect_names().size());
+  // The default candidates leave grain_size out (it cannot share specimens between points).
+  const auto by_default = dem_effects(kGranulated, kCoarse, {});
+  CHECK(by_default.size() == c.size() - 1);
+  CHECK(std::none_of(by_default.begin(), by_default.end(), [](const DemEffect& e) { return e.name == "grain_size"; }));
   for (const auto& e : c)  // both corners of every effect's box are materials the reader accepts
     for (const bool upper : {false, true}) {
       auto o = kCoarse;
