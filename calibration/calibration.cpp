@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "common/error.hpp"
+#include "common/gnuplot_preamble.hpp"
 #include "common/json_text.hpp"
 #include "common/output_files.hpp"
 #include "dem/lab/lab.hpp"
@@ -582,7 +583,7 @@ void write_calibration(const Calibration& c) {
   out.add("calibration.md", report);
   out.add("convergence.dat", dat);
   out.add("convergence.gp",
-          "if (!exists('suffix')) suffix = ''\nset terminal pngcairo size 900,560\nset output 'convergence.png'.suffix\nset xlabel 'DEM evaluation'\n"
+          gnuplot_preamble("convergence.png", 900, 560) + "set xlabel 'DEM evaluation'\n"
           "set ylabel 'worst target error / tolerance'\nset logscale y\nset grid\nset key top right\n"
           "plot 'convergence.dat' u 1:2 w p pt 7 t 'evaluation', '' u 1:3 w steps lw 2 t 'best so far', 1 w l dt 2 t 'tolerance'\n");
   auto overrides = def.overrides;

@@ -233,12 +233,9 @@ std::string plot_script(const DegradationAnalysis& a) {
   const auto gsi_app = hoek_brown_from_gsi(sci, {a.confined.gsi_fit.value("gsi"), a.intact.m_b, a.def.D, a.def.C_m, a.def.C_s});
   const double y0 = sigma1_MPa(a.gsi_eq.hb, s3_arrow) / sci, y1 = sigma1_MPa(gsi_app, s3_arrow) / sci;
   const double xc = a.confined.sigma3_threshold_MPa / sci;
-  return fmt::format(R"(# gnuplot script written by gbmlab: sigma1/sigma_ci against sigma3/sigma_ci.
-# Re-run with `gnuplot figure12.gp` in this folder; it writes figure12.png and figure12.svg.
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size 1100,800 font 'Sans,11'
-set output 'figure12.png'.suffix
-set datafile separator ','
+  return "# gnuplot script written by gbmlab: sigma1/sigma_ci against sigma3/sigma_ci.\n"
+         "# Re-run with `gnuplot figure12.gp` in this folder; it writes figure12.png and figure12.svg.\n" +
+         gnuplot_preamble("figure12.png", 1100, 800) + fmt::format(R"(set datafile separator ','
 set xlabel 'σ_3 / σ_{{ci}}   (σ_{{ci}} = {sci:.1f} MPa, compression positive)'
 set ylabel 'σ_1 / σ_{{ci}}'
 set key left top box opaque

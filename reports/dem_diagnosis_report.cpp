@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "common/csv.hpp"
+#include "common/gnuplot_preamble.hpp"
 #include "common/json_text.hpp"
 #include "reports/json.hpp"
 
@@ -141,11 +142,8 @@ void add_dem_diagnosis_report(OutputSet& out, const DemDiagnosis& r, bool with_p
   }
   out.add("disagreement.csv", csv);
   const std::string added = r.diagnosis.added.empty() ? std::string("nothing added") : fmt::format("{}", fmt::join(r.diagnosis.added, " + "));
-  out.add("diagnosis.gp", fmt::format(R"(# gnuplot script written by gbmlab diagnose --model dem-gbm; re-run with `gnuplot diagnosis.gp` here.
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size 1000,700 font 'Sans,11'
-set output 'diagnosis.png'.suffix
-set datafile separator ','
+  out.add("diagnosis.gp", "# gnuplot script written by gbmlab diagnose --model dem-gbm; re-run with `gnuplot diagnosis.gp` here.\n" +
+                              gnuplot_preamble("diagnosis.png", 1000, 700) + fmt::format(R"(set datafile separator ','
 set xlabel 'σ_3 (MPa)'
 set ylabel 'σ_1 at peak (MPa)'
 set key left top box opaque

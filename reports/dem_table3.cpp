@@ -140,12 +140,9 @@ std::string envelopes_script(const std::vector<SimulatedMaterial>& sims) {
         "     'envelopes.dat' index {3} using 1:2 with points pt 4 ps 1.5 lw 2 lc rgb '{1}' title '{2}: lab'",
         2 * k, c, sims[k].material, 2 * k + 1);
   }
-  return fmt::format(R"(# gnuplot script written by gbmlab: simulated envelopes beside the lab data.
-# Re-run with `gnuplot envelopes.gp` in this folder; it writes envelopes.png.
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size 1000,750 font 'Sans,11'
-set output 'envelopes.png'.suffix
-set xlabel 'σ_3 [MPa] (tension tests at σ_3 = -σ_t)'
+  return "# gnuplot script written by gbmlab: simulated envelopes beside the lab data.\n"
+         "# Re-run with `gnuplot envelopes.gp` in this folder; it writes envelopes.png.\n" +
+         gnuplot_preamble("envelopes.png", 1000, 750) + fmt::format(R"(set xlabel 'σ_3 [MPa] (tension tests at σ_3 = -σ_t)'
 set ylabel 'σ_1 at peak [MPa]'
 set key left top box opaque
 set grid

@@ -201,11 +201,8 @@ void add_diagnosis_report(OutputSet& out, const HbGsiDiagnosis& r, bool with_plo
   out.add("diagnosis_curves.csv", curves);
   const std::string added = d.added.empty() ? std::string("nothing added") : fmt::format("{}", fmt::join(d.added, " + "));
   out.add("diagnosis.gp",
-          fmt::format(R"(# gnuplot script written by gbmlab diagnose; re-run with `gnuplot diagnosis.gp` here.
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size 1000,700 font 'Sans,11'
-set output 'diagnosis.png'.suffix
-set datafile separator ','
+          "# gnuplot script written by gbmlab diagnose; re-run with `gnuplot diagnosis.gp` here.\n" +
+              gnuplot_preamble("diagnosis.png", 1000, 700) + fmt::format(R"(set datafile separator ','
 set xlabel 'σ_3 (MPa, compression positive)'
 set ylabel 'σ_1 at peak (MPa)'
 set key left top box opaque

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/gnuplot_preamble.hpp"  // every script starts with gbmlab::gnuplot_preamble
+
 namespace gbmlab::reports {
 
 bool gnuplot_available();

@@ -7,6 +7,7 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
+#include "common/gnuplot_preamble.hpp"
 #include "common/units.hpp"
 
 namespace gbmlab::dem {
@@ -151,11 +152,8 @@ std::string particles_gnuplot_data(const World& w) {
 std::string specimen_picture_script(const Specimen& s) {
   const double W = 1e3 * s.def.width, H = 1e3 * s.def.height;
   const int px = 500, py = static_cast<int>(500 * H / W * 0.5) + 120;
-  return fmt::format(R"(# gnuplot script written by gbmlab dem specimen: grains (left) and particles (right)
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size {w},{h} font 'Sans,10'
-set output 'specimen.png'.suffix
-set multiplot layout 1,2 title 'Grain-based specimen: {ng} grains (green small, red large), {np} particles'
+  return "# gnuplot script written by gbmlab dem specimen: grains (left) and particles (right)\n" +
+         gnuplot_preamble("specimen.png", 2 * px, py, 10) + fmt::format(R"(set multiplot layout 1,2 title 'Grain-based specimen: {ng} grains (green small, red large), {np} particles'
 set size ratio -1
 unset key
 set xrange [0:{W}]
@@ -171,7 +169,7 @@ plot 'particles.dat' using 1:2:3 with circles lc rgb '#1f4e9c' fs transparent so
 unset multiplot
 unset output
 )",
-                     fmt::arg("w", 2 * px), fmt::arg("h", py), fmt::arg("ng", s.grains.size()), fmt::arg("np", s.x.size()),
+                     fmt::arg("ng", s.grains.size()), fmt::arg("np", s.x.size()),
                      fmt::arg("W", W), fmt::arg("H", H));
 }
 
@@ -190,11 +188,9 @@ std::string cracks_gnuplot_data(const LabResult& r, double length) {
 
 std::string crack_picture_script(const LabResult& r, const Specimen& s) {
   const double W = 1e3 * s.def.width, H = 1e3 * s.def.height;
-  return fmt::format(R"(# gnuplot script written by gbmlab dem test: cracks coloured as Bahrani et al.'s Figure 11
-if (!exists("suffix")) suffix = ''
-set terminal pngcairo size 520,{h} font 'Sans,10'
-set output 'cracks.png'.suffix
-set size ratio -1
+  const int picture_height = static_cast<int>(520 * H / W * 0.8) + 120;
+  return "# gnuplot script written by gbmlab dem test: cracks coloured as Bahrani et al.'s Figure 11\n" +
+         gnuplot_preamble("cracks.png", 520, picture_height, 10) + fmt::format(R"(set size ratio -1
 set xrange [0:{W}]
 set yrange [0:{H}]
 set xlabel 'x (mm)'
@@ -209,7 +205,7 @@ plot 'grains.dat' using 1:2 with lines lc rgb '#bbbbbb' lw 0.5 notitle, \
      '' using 1:(only(3)):3:4 with vectors nohead lc rgb '#1f78b4' lw 1.5 title 'intra-grain shear'
 unset output
 )",
-                     fmt::arg("h", static_cast<int>(520 * H / W * 0.8) + 120), fmt::arg("W", W), fmt::arg("H", H),
+                     fmt::arg("W", W), fmt::arg("H", H),
                      fmt::arg("name", lab_test_name(r.def.test)),
                      fmt::arg("conf", r.def.test == LabTest::biaxial ? fmt::format(" at sigma3 = {:g} MPa", to_MPa(r.def.sigma3)) : ""),
                      fmt::arg("n", r.events.size()));
