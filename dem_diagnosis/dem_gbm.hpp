@@ -28,7 +28,8 @@
 //                        i_deg (0), sigma_T_Pa (1e9, never sheared at these stresses)
 //   boundary_friction    the paper's fix: an apparent friction angle phi_b above the base (base)
 //   boundary_damage      grain boundaries unbonded before the test (heating damage): fraction (0)
-//   grain_size           the number fraction of the smaller grains (the base's)
+//   grain_size           the number fraction of the smaller grains (the base's); not a default
+//                        candidate: its points cannot share specimens (new grains at each)
 //   grain_heterogeneity  intra-grain bond strengths x Weibull factors of mean 1: their coefficient
 //                        of variation (0)
 #include <atomic>
@@ -62,7 +63,7 @@ struct DemEffect {
 
 std::vector<std::string> effect_names();
 
-// The catalogue for a material, restricted to `names` (empty: every effect). InputError for a
+// The catalogue for a material, restricted to `names` (empty: every effect but grain_size). InputError for a
 // name not in the catalogue or an effect the material cannot take (rough boundaries already, one
 // grain size, heterogeneous bonds already, a friction with no room above it).
 std::vector<DemEffect> dem_effects(const std::filesystem::path& material, const std::vector<std::string>& overrides,
