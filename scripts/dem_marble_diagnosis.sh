@@ -3,7 +3,8 @@
 # grain-boundary friction phi_b = 35 deg, its boundary strengths (sigma_b, c_b) refitted in every
 # model, against data/lab/wombeyan_granulated.csv (tension, UCS, 4 of its confinements); the
 # boundary mechanisms of the catalogue as candidates (roughness, apparent friction, damage).
-#   scripts/dem_marble_diagnosis.sh [SIZE_MM] [EFFECTS]   (default 6x15; ~70 min on 2 cores)
+#   scripts/dem_marble_diagnosis.sh [SIZE_MM] [EFFECTS]   (default 6x15 and three effects; measured:
+#   5x12 with roughness and friction, 43 min on 2 cores; 6x15 with three is about twice that)
 # Runs are kept in runs/dem_marble_diagnosis/ (a rerun resumes); the report -> reports/dem_diagnosis/marble/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
