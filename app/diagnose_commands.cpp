@@ -262,7 +262,7 @@ void add_diagnose_commands(CLI::App& app) {
   d->add_option("--measured", o->measured, "measured rock-mass (damaged) lab CSV")->required()->check(CLI::ExistingFile);
   d->add_option("--effects", o->effects, "candidate effects to try (default: all the model offers)")->delimiter(',');
   d->add_option("--alpha", o->alpha, "family-wise false-alarm rate for accepting an effect")->capture_default_str();
-  d->add_option("--confined-ratio", o->confined_ratio, "confined range: sigma3 > ratio * sigma_ci")->capture_default_str();
+  d->add_option("--confined-ratio", o->confined_ratio, "confined range: sigma3 > ratio x sigma_ci (hb-gsi) or x the measured UCS (dem-gbm)")->capture_default_str();
   d->add_option("--out", o->out, "write the report (Markdown, JSON, CSV, plot) into this folder");
   d->add_flag("--json", o->as_json, "print JSON (effect, parameters, gap_before, gap_after, ranking)");
   d->add_flag("--force", o->force, "overwrite existing report files");
