@@ -33,13 +33,7 @@ nlohmann::json to_json(const DemDiagnosis& r) {
   using nlohmann::json;
   const auto& d = r.diagnosis;
   const json rounds = rounds_json(d);
-  json points = json::array();
-  for (std::size_t k = 0; k < r.observations.size(); ++k) {
-    const auto& o = r.observations[k];
-    points.push_back({{"label", o.label}, {"group", o.group}, {"sigma3_MPa", o.x}, {"measured_MPa", o.value}, {"sigma_MPa", o.sigma},
-                      {"base_MPa", d.base_responses[k]}, {"base_z", z(d.base_responses[k], o)}, {"final_MPa", d.final_responses[k]},
-                      {"final_z", z(d.final_responses[k], o)}, {"line", o.line}});
-  }
+  const json points = points_json(r.observations, d);
   json mechanism = json::array();
   for (const auto& name : d.added)
     if (const auto* e = effect(r, name)) mechanism.push_back({{"effect", name}, {"mechanism", e->mechanism}});

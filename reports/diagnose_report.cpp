@@ -45,13 +45,7 @@ nlohmann::json to_json(const HbGsiDiagnosis& r) {
   using nlohmann::json;
   const auto& d = r.diagnosis;
   const json rounds = rounds_json(d);
-  json points = json::array();
-  for (std::size_t k = 0; k < r.observations.size(); ++k) {
-    const auto o = as_tested(r, k);
-    points.push_back({{"label", o.label}, {"group", o.group}, {"sigma3_MPa", o.x}, {"measured_MPa", o.value},
-                      {"sigma_MPa", o.sigma}, {"base_MPa", d.base_responses[k]}, {"base_z", z(d.base_responses[k], o)},
-                      {"final_MPa", d.final_responses[k]}, {"final_z", z(d.final_responses[k], o)}, {"line", o.line}});
-  }
+  const json points = points_json(r.observations, d);
   const double shrink = r.confined_gap_before_MPa > 0 ? 1 - r.confined_gap_after_MPa / r.confined_gap_before_MPa : 0;
   return {{"model", d.model},
           {"effect", d.added.empty() ? json(nullptr) : json(d.added.front())},

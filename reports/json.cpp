@@ -32,6 +32,19 @@ nlohmann::json fitted_parameters(const fitting::FitResult& fit) {
   return out;
 }
 
+nlohmann::json points_json(std::span<const fitting::Observation> observations, const fitting::Diagnosis& d) {
+  nlohmann::json points = nlohmann::json::array();
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    const auto& o = observations[k];
+    const double sigma = k < d.sigma.size() ? d.sigma[k] : o.sigma;
+    auto z = [&](double pred) { return (pred - o.value) / sigma; };
+    points.push_back({{"label", o.label}, {"group", o.group}, {"sigma3_MPa", o.x}, {"measured_MPa", o.value},
+                      {"sigma_MPa", sigma}, {"base_MPa", d.base_responses[k]}, {"base_z", z(d.base_responses[k])},
+                      {"final_MPa", d.final_responses[k]}, {"final_z", z(d.final_responses[k])}, {"line", o.line}});
+  }
+  return points;
+}
+
 nlohmann::json rounds_json(const fitting::Diagnosis& d) {
   using nlohmann::json;
   json rounds = json::array();

@@ -2,6 +2,7 @@
 // JSON building blocks shared by every report and by the CLI's --json output. A value that does
 // not exist (NaN, an empty optional) is written as null, never as a number.
 #include <optional>
+#include <span>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,10 @@ nlohmann::json fit_to_json(const fitting::FitResult& fit);
 
 // The parameters a fit did not hold fixed: {name: {"value", "std_err"}}.
 nlohmann::json fitted_parameters(const fitting::FitResult& fit);
+
+// Per observation: label, group, sigma3_MPa, measured_MPa, sigma_MPa (as the diagnosis tested
+// with), base and final prediction with their z, line.
+nlohmann::json points_json(std::span<const fitting::Observation> observations, const fitting::Diagnosis& d);
 
 // The rounds of a diagnosis: per round the active effects, the null's chi2, where it disagrees,
 // and the candidates ranked with their scores and fitted parameters.

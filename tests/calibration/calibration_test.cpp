@@ -8,6 +8,7 @@
 
 #include "calibration/calibration.hpp"
 #include "common/error.hpp"
+#include "tests/input_error_of.hpp"
 #include "dem/lab/lab.hpp"
 #include "dem/lab/specimen.hpp"
 
@@ -24,14 +25,7 @@ std::filesystem::path scratch(const std::string& name) {
   return dir;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto& error_of = gbmlab::testing::input_error_of;
 }  // namespace
 
 TEST_CASE("calibration: an unknown key, a bound the material refuses, an impossible target or a budget below the design are errors before any run") {

@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "common/error.hpp"
+#include "tests/input_error_of.hpp"
 #include "dem/lab/material.hpp"
 #include "dem_diagnosis/dem_gbm.hpp"
 
@@ -18,14 +19,7 @@ using namespace gbmlab::dem_diagnosis;
 namespace {
 const std::string kGranulated = GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto& error_of = gbmlab::testing::input_error_of;
 
 const DemEffect& find(const std::vector<DemEffect>& c, const std::string& name) {
   for (const auto& e : c)
