@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <set>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -54,10 +53,7 @@ std::vector<Target> read_targets(const fs::path& file, const TargetDef& def) {
   if (def.confined && !confined.empty() && def.max_confinements > 0) {
     std::sort(confined.begin(), confined.end(), [](auto a, auto b) { return a->sigma3_MPa < b->sigma3_MPa; });
     // Spread over the file's range: first, last and evenly between.
-    std::set<std::size_t> pick;
-    const std::size_t m = std::min(def.max_confinements, confined.size());
-    for (std::size_t k = 0; k < m; ++k) pick.insert(m == 1 ? confined.size() - 1 : k * (confined.size() - 1) / (m - 1));
-    for (auto k : pick) {
+    for (auto k : fitting::spread_indices(confined.size(), def.max_confinements)) {
       const auto& p = *confined[k];
       out.push_back({fmt::format("sigma1_MPa@{:g}", p.sigma3_MPa), p.sigma1_MPa, def.relative_tolerance * p.sigma1_MPa,
                      p.sigma3_MPa, at(p.line)});

@@ -170,6 +170,11 @@ DemGbmModel::DemGbmModel(DemModelDef def) : def_(std::move(def)) {
                       "(max(2 d + 2, 6) points per model of d parameters)",
                       def_.budget, effects_.size(), def_.free.size(), need);
   per_design_extra_ = (def_.budget - need) / (1 + effects_.size());
+  parameter_at_.assign(def_.free.size(), nullptr);
+  for (const auto& e : effects_) {
+    offset_.push_back(parameter_at_.size());
+    for (const auto& q : e.parameters) parameter_at_.push_back(&q);
+  }
 }
 
 DemGbmModel::~DemGbmModel() = default;
@@ -217,10 +222,8 @@ std::vector<std::string> DemGbmModel::overrides_of(std::span<const double> param
   auto o = def_.overrides;
   for (std::size_t k = 0; k < def_.free.size(); ++k)
     for (auto& a : def_.free[k].assignments(from_fit(def_.free[k], parameters[k]))) o.push_back(std::move(a));
-  std::size_t at = def_.free.size();
   for (std::size_t e : active_of(effects_, def_.free.size(), parameters)) {
-    at = def_.free.size();
-    for (std::size_t f = 0; f < e; ++f) at += effects_[f].parameters.size();
+    std::size_t at = offset_[e];
     for (const auto& q : effects_[e].parameters)
       for (auto& a : q.key.assignments(from_fit(q.key, parameters[at++]))) o.push_back(std::move(a));
   }
@@ -236,8 +239,7 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
   for (std::size_t k = 0; k < nb; ++k) s->dims.push_back(k), s->keys.push_back(def_.free[k]);
   std::vector<std::string> names;
   for (std::size_t e : active) {
-    std::size_t at = nb;
-    for (std::size_t f = 0; f < e; ++f) at += effects_[f].parameters.size();
+    std::size_t at = offset_[e];
     for (const auto& q : effects_[e].parameters) s->dims.push_back(at++), s->keys.push_back(q.key);
     names.push_back(effects_[e].name);
   }
@@ -286,12 +288,8 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
         if (it != from.dims.end()) {
           v = e.values[static_cast<std::size_t>(it - from.dims.begin())];
         } else {  // absent in that model
-          std::size_t at = nb;
-          const DemEffectParameter* q = nullptr;
-          for (const auto& eff : effects_)
-            for (const auto& par : eff.parameters)
-              if (at++ == s->dims[k]) q = &par;
-          v = from_fit(q->key, q->absent);
+          const auto& q = *parameter_at_[s->dims[k]];
+          v = from_fit(q.key, q.absent);
         }
         u[k] = fitting::to_unit(bound_of(s->keys[k]), v);
       }
@@ -395,8 +393,7 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
   std::set<double> chosen;
-  const std::size_t m = std::min(max_confinements, levels.size());
-  for (std::size_t k = 0; k < m; ++k) chosen.insert(levels[m == 1 ? levels.size() - 1 : k * (levels.size() - 1) / (m - 1)]);
+  for (auto k : fitting::spread_indices(levels.size(), max_confinements)) chosen.insert(levels[k]);
   std::vector<fitting::Observation> out;
   bool ucs = false;
   for (const auto& p : measured.points) {

@@ -124,6 +124,8 @@ private:
   DemModelDef def_;
   std::vector<DemEffect> effects_;
   std::vector<double> base_initial_;  // in fit coordinates
+  std::vector<std::size_t> offset_;   // per effect: where its parameters start in the parameter vector
+  std::vector<const DemEffectParameter*> parameter_at_;  // per position (null for the base keys)
   std::size_t per_design_extra_ = 0;
   mutable std::mutex mutex_;
   mutable std::map<std::vector<std::size_t>, std::unique_ptr<Subspace>> subspaces_;

@@ -1,5 +1,6 @@
 #include "fitting/design.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -28,6 +29,14 @@ double to_value(const DesignBound& b, double u) {
 
 double to_unit(const DesignBound& b, double v) {
   return b.log_scale ? (std::log(v) - std::log(b.lower)) / (std::log(b.upper) - std::log(b.lower)) : (v - b.lower) / (b.upper - b.lower);
+}
+
+std::vector<std::size_t> spread_indices(std::size_t n, std::size_t m) {
+  m = std::min(m, n);
+  std::vector<std::size_t> picks;
+  for (std::size_t k = 0; k < m; ++k) picks.push_back(m == 1 ? n - 1 : k * (n - 1) / (m - 1));
+  picks.erase(std::unique(picks.begin(), picks.end()), picks.end());  // ascending already
+  return picks;
 }
 
 }  // namespace gbmlab::fitting

@@ -15,6 +15,10 @@ struct DesignBound {
 // The first n points of the d-dimensional Sobol sequence (d <= 40), after skipping `skip` points.
 std::vector<std::vector<double>> sobol_unit(std::size_t n, std::size_t d, std::size_t skip = 0);
 
+// At most m of the indices 0..n-1 spread over them: the first, the last and evenly between
+// (m = 1: the last), sorted, each once (e.g. which confinement levels of a lab file to test).
+std::vector<std::size_t> spread_indices(std::size_t n, std::size_t m);
+
 // Unit-cube coordinates to values and back.
 double to_value(const DesignBound& b, double unit);
 double to_unit(const DesignBound& b, double value);

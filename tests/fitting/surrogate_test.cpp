@@ -73,3 +73,11 @@ TEST_CASE("surrogate: the closed-form leave-one-out residuals equal refitting wi
     CHECK(loo[i] == doctest::Approx(pred - ys[i]).epsilon(1e-6));
   }
 }
+
+TEST_CASE("design: spread picks take the first, the last and evenly between, each once") {
+  CHECK(spread_indices(11, 4) == std::vector<std::size_t>{0, 3, 6, 10});
+  CHECK(spread_indices(5, 3) == std::vector<std::size_t>{0, 2, 4});
+  CHECK(spread_indices(3, 10) == std::vector<std::size_t>{0, 1, 2});  // fewer than asked: all
+  CHECK(spread_indices(7, 1) == std::vector<std::size_t>{6});
+  CHECK(spread_indices(0, 3).empty());
+}
