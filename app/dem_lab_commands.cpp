@@ -158,6 +158,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
       throw_input_error(checkpoint.path.string(), 0, "", "an unfinished run of this folder: --resume continues it, --force starts over");
     say(fmt::format("{}continuing from {}", who, checkpoint.path.string()));
   }
+  check_folder_writable(dir);
   fs::create_directories(dir);
   LabResult r;
   try {

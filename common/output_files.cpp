@@ -13,11 +13,12 @@ void OutputSet::add(std::string name, std::string content) {
 void OutputSet::reserve(std::string name) { files_.push_back({std::move(name), {}, true}); }
 
 void OutputSet::check_writable() const {
-  if (force_) return;
-  for (const auto& f : files_)
-    if (std::filesystem::exists(path(f.name)))
-      throw_input_error(path(f.name).string(), 0, "",
-                        "output exists; refusing to overwrite it (pass --force, or choose another --out)");
+  if (!force_)
+    for (const auto& f : files_)
+      if (std::filesystem::exists(path(f.name)))
+        throw_input_error(path(f.name).string(), 0, "",
+                          "output exists; refusing to overwrite it (pass --force, or choose another --out)");
+  check_folder_writable(dir_);
 }
 
 void OutputSet::commit() const {
@@ -27,6 +28,27 @@ void OutputSet::commit() const {
   if (ec) throw_input_error(dir_.string(), 0, "", "cannot create output directory: {}", ec.message());
   for (const auto& f : files_)
     if (!f.reserved_only) write_file_atomic(path(f.name), f.content);
+}
+
+void check_folder_writable(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(dir, ec), created;  // created: the highest folder this check makes
+  while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.parent_path()) {
+    created = existing;
+    existing = existing.parent_path();
+  }
+  if (!fs::is_directory(existing, ec)) {
+    if (created.empty()) throw_input_error(dir.string(), 0, "", "exists and is not a folder");
+    throw_input_error(existing.string(), 0, "", "not a folder, so {} cannot be made under it", dir.string());
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
+  const auto probe = dir / ".gbmlab_write_check";
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  fs::remove(probe, ec);
+  if (!created.empty()) fs::remove_all(created, ec);
+  if (!writable) throw_input_error(dir.string(), 0, "", "cannot write files in this folder");
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {

@@ -20,7 +20,8 @@ public:
   std::filesystem::path path(const std::string& name) const { return dir_ / name; }
   const std::filesystem::path& dir() const { return dir_; }
 
-  // Throws InputError naming the first existing file when force is off.
+  // Throws InputError naming the first existing file when force is off, or the folder when it
+  // cannot be made or written (checked before a run, not after it).
   void check_writable() const;
   // check_writable(), create dir, write every added file atomically.
   void commit() const;
@@ -34,6 +35,10 @@ private:
   bool force_;
   std::vector<File> files_;
 };
+
+// Throws InputError unless files can be written in dir; leaves no trace (folders it had to make
+// for the check are removed again).
+void check_folder_writable(const std::filesystem::path& dir);
 
 // Writes content to path via path + ".tmp" and a rename.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);

@@ -7,7 +7,7 @@ gbmlab_add_test(rockmass SOURCES
   LABELS physics)
 gbmlab_add_test(reports SOURCES reports/degradation_report_test.cpp reports/dem_table3_test.cpp)
 # The CLI end to end: runs the built gbmlab binary as a user would.
-gbmlab_add_test(app SOURCES app/cli_test.cpp LINK nlohmann_json::nlohmann_json LABELS cli)
+gbmlab_add_test(app SOURCES app/cli_test.cpp app/bad_inputs_test.cpp LINK nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS cli)
 add_dependencies(gbmlab_app_tests gbmlab)
 gbmlab_add_test(dem_engine SOURCES
   dem/laws_test.cpp dem/two_body_test.cpp dem/dynamics_test.cpp dem/lattice_test.cpp dem/determinism_test.cpp

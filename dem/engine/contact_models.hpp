@@ -52,7 +52,7 @@ template <typename F>
 void visit_model(ModelId id, F&& f) {
   [&]<typename... M>(ModelList<M...>) {
     ModelId k = 0;
-    ((id == k++ ? (f.template operator()<M>(), true) : false) || ...);
+    static_cast<void>(((id == k++ ? (f.template operator()<M>(), true) : false) || ...));
   }(ContactModels{});
 }
 

@@ -273,12 +273,12 @@ Scene parse_scene(const std::string& text, const std::string& label) {
       fix_particle(s.world, id);
     }
     if (f.has("velocity")) {
-      const auto [vx, vy] = f.pair("velocity");
-      f.within([&] { prescribe_velocity(s.world, id, vx, vy, f.number("omega", 0.0)); return 0; });
+      const auto v = f.pair("velocity");
+      f.within([&] { prescribe_velocity(s.world, id, v.first, v.second, f.number("omega", 0.0)); return 0; });
     }
     if (f.has("force")) {
-      const auto [fx, fy] = f.pair("force");
-      f.within([&] { apply_force(s.world, id, fx, fy); return 0; });
+      const auto force = f.pair("force");
+      f.within([&] { apply_force(s.world, id, force.first, force.second); return 0; });
     }
   }
   const auto& contacts = top.array("contacts");
@@ -286,10 +286,12 @@ Scene parse_scene(const std::string& text, const std::string& label) {
   const auto& walls = top.array("walls");
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Fields f(walls[k], fmt::format("walls[{}]", k), s.file, {"p0", "p1", "velocity", "kn", "ks", "mu"});
-    const auto [x0, y0] = f.pair("p0");
-    const auto [x1, y1] = f.pair("p1");
-    const auto [vx, vy] = f.has("velocity") ? f.pair("velocity") : std::pair{0.0, 0.0};
-    f.within([&] { return add_wall(s.world, x0, y0, x1, y1, vx, vy, f.number("kn"), f.number("ks", 0.0), f.number("mu", 0.0)); });
+    const auto p0 = f.pair("p0"), p1 = f.pair("p1");
+    const auto v = f.has("velocity") ? f.pair("velocity") : std::pair{0.0, 0.0};
+    f.within([&] {
+      return add_wall(s.world, p0.first, p0.second, p1.first, p1.second, v.first, v.second, f.number("kn"),
+                      f.number("ks", 0.0), f.number("mu", 0.0));
+    });
   }
   // Settings and timestep are checked now (naming the field), not at the first step.
   top.within([&] {

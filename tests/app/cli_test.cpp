@@ -1,8 +1,6 @@
 // The gbmlab binary end to end: exit codes, messages and JSON, as the README uses it.
 #include <doctest/doctest.h>
 
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <chrono>
 #include <iterator>
@@ -11,38 +9,17 @@
 #include <fstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
+#include "gbmlab_process.hpp"
+
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-// stdout and stderr together, or stdout alone (for JSON beside progress lines).
-Run gbmlab(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(GBMLAB_BINARY_DIR "/gbmlab ") + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Run run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buf{};
-  while (const auto n = std::fread(buf.data(), 1, buf.size(), pipe)) run.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using gbmlab_cli::gbmlab;
+using gbmlab_cli::scratch;
 
 const std::string kData = GBMLAB_SOURCE_DIR "/data/lab/";
-
-std::filesystem::path scratch(const char* name) {
-  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 }  // namespace
 

@@ -59,3 +59,20 @@ TEST_CASE("output set: a reserved name (a picture drawn later) also blocks overw
   out.reserve("plot.png");
   CHECK_THROWS_AS(out.check_writable(), gbmlab::InputError);
 }
+
+TEST_CASE("output set: a folder that cannot be made or written is refused before any output, leaving no trace") {
+  const auto dir = fresh_dir("unwritable");
+  fs::create_directories(dir);
+  std::ofstream(dir / "file") << "x";
+  gbmlab::OutputSet under_file(dir / "file" / "out", false);
+  under_file.add("a.csv", "x");
+  CHECK_THROWS_WITH_AS(under_file.check_writable(), doctest::Contains("not a folder"), gbmlab::InputError);
+  gbmlab::OutputSet onto_file(dir / "file", true);
+  CHECK_THROWS_WITH_AS(onto_file.check_writable(), doctest::Contains("exists and is not a folder"), gbmlab::InputError);
+  CHECK_THROWS_AS(gbmlab::check_folder_writable("/proc/gbmlab_no_such_folder"), gbmlab::InputError);
+  // A writable folder passes, and the check leaves neither the folders it made nor its probe file.
+  gbmlab::check_folder_writable(dir / "new" / "deeper");
+  CHECK_FALSE(fs::exists(dir / "new"));
+  gbmlab::check_folder_writable(dir);
+  CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
+}
