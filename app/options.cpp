@@ -1,11 +1,13 @@
 #include "app/options.hpp"
 
 #include <csignal>
+#include <cstdlib>
 #include <thread>
 
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "common/cores.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
 
@@ -84,13 +86,16 @@ fitting::FitDef fit_def(const LossOptions& o) {
 }
 
 CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads) {
-  return c->add_option("--threads", threads, "OpenMP threads, at most the cores (default: OMP_NUM_THREADS)");
+  return c->add_option("--threads", threads, "OpenMP threads, at most the cores (default: OMP_NUM_THREADS, else the idle cores)");
 }
 
 void apply_threads(const std::optional<int>& threads) {
-  if (!threads) return;
-  if (*threads < 1) throw_input_error("", 0, "--threads", "must be at least 1, got {}", *threads);
   const int cores = std::max(1, omp_get_num_procs());
+  if (!threads) {
+    if (!std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(idle_cores(cores));  // else the user's standing choice
+    return;
+  }
+  if (*threads < 1) throw_input_error("", 0, "--threads", "must be at least 1, got {}", *threads);
   int n = *threads;
   if (n > cores) {
     fmt::print(stderr, "gbmlab: --threads {} capped at the {} core(s) of this machine (more threads only wait)\n", n, cores);

@@ -54,7 +54,7 @@ void add_loss_options(CLI::App* c, LossOptions& o, const std::string& scope);
 fitting::FitDef fit_def(const LossOptions& o);
 
 // --threads N: OpenMP threads for this process, at most the cores there are (more only add
-// waiting; a warning says so). Unset: OMP_NUM_THREADS or the default.
+// waiting; a warning says so). Unset: OMP_NUM_THREADS, else the cores not busy with other work.
 CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads);
 void apply_threads(const std::optional<int>& threads);
 

@@ -1,4 +1,4 @@
-add_library(gbmlab_common error.cpp csv.cpp files.cpp output_files.cpp)
+add_library(gbmlab_common error.cpp csv.cpp files.cpp output_files.cpp cores.cpp)
 add_library(gbmlab::common ALIAS gbmlab_common)
 target_include_directories(gbmlab_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gbmlab_common PUBLIC cxx_std_20)

@@ -13,6 +13,8 @@
 #include <mpi.h>
 #include <omp.h>
 
+#include "common/cores.hpp"
+
 namespace gbmlab::ensemble {
 namespace {
 
@@ -42,7 +44,7 @@ void say(const EnsembleDef& def, const std::string& line) {
 std::vector<JobOutcome> run_local(const std::vector<Job>& jobs, const EnsembleDef& def) {
   const int cores = std::max(1, omp_get_num_procs());
   const int workers = std::clamp(def.workers > 0 ? def.workers : cores, 1, static_cast<int>(std::max<std::size_t>(1, jobs.size())));
-  const int threads = std::max(1, cores / workers);
+  const int threads = std::max(1, idle_cores(cores) / workers);
   std::vector<JobOutcome> out(jobs.size());
   std::atomic<std::size_t> next{0};
   std::mutex log_mutex;

@@ -2,7 +2,7 @@
 // Independent jobs run concurrently, with one result per job in job order. Domain-free: a job is
 // a name and a function that returns its result as text (JSON, by convention) or throws.
 //
-// On one machine: `workers` jobs at a time on threads, each with cores / workers OpenMP threads
+// On one machine: `workers` jobs at a time on threads, each with idle cores / workers OpenMP threads
 // (one thread per job and as many jobs as cores is the efficient default: a DEM test on one
 // thread wastes nothing, and 2 threads on a loaded machine only wait). Under Open MPI (the
 // process was started by mpirun with more than one rank): a work queue over the ranks; every rank

@@ -1,4 +1,4 @@
-gbmlab_add_test(common SOURCES common/csv_test.cpp common/output_files_test.cpp)
+gbmlab_add_test(common SOURCES common/csv_test.cpp common/output_files_test.cpp common/cores_test.cpp)
 gbmlab_add_test(fitting SOURCES fitting/least_squares_test.cpp fitting/roots_test.cpp fitting/discrepancy_test.cpp fitting/surrogate_test.cpp)
 gbmlab_add_test(rockmass SOURCES
   rockmass/hoek_brown_test.cpp rockmass/reference_test.cpp rockmass/paper_numbers_test.cpp
@@ -12,7 +12,7 @@ add_dependencies(gbmlab_app_tests gbmlab)
 gbmlab_add_test(dem_engine SOURCES
   dem/laws_test.cpp dem/two_body_test.cpp dem/dynamics_test.cpp dem/lattice_test.cpp dem/determinism_test.cpp
   dem/scene_test.cpp dem/rough_joint_test.cpp
-  LINK Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
+  LINK gbmlab::dem_lab Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
 gbmlab_add_test(dem_lab SOURCES dem/lab_test.cpp dem/golden_test.cpp LABELS physics)
 gbmlab_add_test(calibration SOURCES calibration/calibration_test.cpp LABELS physics)
 gbmlab_add_test(dem_diagnosis SOURCES dem_diagnosis/dem_gbm_test.cpp LABELS physics)
