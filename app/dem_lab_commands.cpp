@@ -195,12 +195,14 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
 std::string test_text(const nlohmann::json& j) {
   const std::string test = j.at("test");
   const auto& cracks = j.at("cracks");
-  return fmt::format("{} test{}: peak {:.4g} MPa ({}) at axial strain {:.4g}; E {:.4g} GPa, nu {:.3g}; crack "
+  return fmt::format("{} test{}: peak {:.4g} MPa ({}) at axial strain {:.4g}; E {:.4g} GPa, nu {:.3g} (central gauges: "
+                     "E {:.4g} GPa, nu {:.3g}); crack "
                      "initiation {:.4g} MPa; {} cracks ({} inter-grain tensile, {} inter-grain shear, {} intra-grain "
                      "tensile, {} intra-grain shear); {} steps, {:.1f} s; stop: {}",
                      test, test == "biaxial" ? fmt::format(" at sigma3 = {:g} MPa", j.at("sigma3_MPa").get<double>()) : "",
                      j.at("peak_strength_MPa").get<double>(), j.at("peak_meaning").get<std::string>(),
                      j.at("peak_axial_strain").get<double>(), j.at("E_GPa").get<double>(), j.at("nu").get<double>(),
+                     j.value("E_gauge_GPa", 0.0), j.value("nu_gauge", 0.0),
                      j.at("crack_initiation_MPa").get<double>(), cracks.at("total").get<std::size_t>(),
                      cracks.at("inter_tensile").get<std::size_t>(), cracks.at("inter_shear").get<std::size_t>(),
                      cracks.at("intra_tensile").get<std::size_t>(), cracks.at("intra_shear").get<std::size_t>(),

@@ -160,7 +160,7 @@ double response(const Target& t, const std::map<std::string, json>& by_test) {
   auto get = [&](const std::string& test, const char* key) { return by_test.at(test).at(key).get<double>(); };
   if (t.name == "UCS_MPa") return get("ucs", "sigma1_MPa");
   if (t.name == "E_GPa") return get("ucs", "E_GPa");
-  if (t.name == "nu") return get("ucs", "nu");
+  if (t.name == "nu") return get("ucs", "nu_gauge");  // read as a lab reads it (dem/lab/gauge.hpp)
   if (t.name == "ci_ratio") return get("ucs", "crack_initiation_MPa") / get("ucs", "sigma1_MPa");
   if (t.name == "sigma_t_MPa") return -get("tension", "sigma3_MPa");
   return get(fmt::format("biaxial_{:g}MPa", t.sigma3_MPa), "sigma1_MPa");
@@ -245,7 +245,18 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           return summary.dump();
                         }});
       }
-  const auto outcomes = ensemble::run_ensemble(jobs, {def.jobs, def.stop, {}});
+  // A line per finished test, with the batch's count and an estimate of what is left (a batch of
+  // DEM tests lasts minutes to hours).
+  std::size_t finished = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](const std::string& line) {
+    if (!def.log || line.ends_with(": started")) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++finished;
+    def.log(fmt::format("{} ({} of {} tests, {:.0f} s, ~{:.0f} s left)", line, finished, jobs.size(), elapsed,
+                        elapsed / static_cast<double>(finished) * static_cast<double>(jobs.size() - finished)));
+  };
+  const auto outcomes = ensemble::run_ensemble(jobs, {def.jobs, def.stop, progress});
   if (def.stop && def.stop->load()) throw Interrupted("calibration interrupted; finished tests are kept: rerun the same command");
   std::vector<Evaluation> out(points.size());
   std::vector<std::map<unsigned, std::map<std::string, json>>> results(points.size());

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "dem/lab/gauge.hpp"
 #include "dem/lab/servo.hpp"
 #include "common/files.hpp"
 #include "common/output_files.hpp"
@@ -218,6 +219,7 @@ struct LabState {
   bool loading_started = false;
   std::int64_t load0 = 0;
   double t_load0 = 0, H_ref = 0, W_ref = 0, L_grip = 0;
+  StrainGauge gauge;
   double pulled = 0, v = 0, peak = 0, sigma3_sum = 0;
   std::uint64_t sigma3_n = 0, events0 = 0;
   bool past_peak = false;
@@ -233,13 +235,14 @@ void state_fields(Archive& a, S& st) {
   a(g.box), a(g.W0), a(g.H0), a(g.t), a(g.band), a(g.y_mid), a(g.bottom), a(g.top), a(g.grip_low), a(g.grip_high), a(g.lateral);
   a(st.servo_all), a(st.iso_k), a(st.within);
   a(st.loading_started), a(st.load0), a(st.t_load0), a(st.H_ref), a(st.W_ref), a(st.L_grip);
+  a(st.gauge.particle), a(st.gauge.x0), a(st.gauge.y0);
   a(st.pulled), a(st.v), a(st.peak), a(st.sigma3_sum), a(st.sigma3_n), a(st.events0), a(st.past_peak), a(st.below);
   a(st.speed.first), a(st.speed.from), a(st.speed.to), a(st.speed.decided), a(st.speed.ratios);
   auto& r = st.r;
   a(r.records), a(r.peak_strain), a(r.cracks_at_peak), a(r.sigma3_worst_error), a(r.interrupted);
 }
 
-constexpr std::uint64_t kCheckpointMagic = 0x6c61622d73746174ull;  // "lab-stat"
+constexpr std::uint64_t kCheckpointMagic = 0x6c61622d73746132ull;  // "lab-sta2" (with the gauges)
 
 void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& st) {
   BinaryWriter out;
@@ -334,6 +337,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
     st.H_ref = def.test == LabTest::tension ? g.H0 : g.platen_gap(w);
     st.W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
     st.L_grip = g.H0 * (1 - 2 * def.grip_fraction);
+    st.gauge = place_gauge(w.particles, g.box.x0, g.box.y0, g.box.x1, g.box.y1);
     st.speed = PlatenSpeed::start(def);
   }
 
@@ -362,6 +366,8 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
     }
     rec.lateral_strain = -(width - st.W_ref) / st.W_ref;
     rec.volumetric_strain = rec.axial_strain + rec.lateral_strain;
+    const auto gauge = read_gauge(st.gauge, w.particles);
+    rec.gauge_axial_strain = gauge.axial, rec.gauge_lateral_strain = gauge.lateral;
     rec.cracks = classify(std::span<const BreakEvent>(w.events).subspan(st.events0));
     rec.unbalanced_ratio = unbalanced_ratio(w);
     rec.platen_velocity = st.v;
@@ -433,7 +439,8 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
   st.stage = LabState::done;
 }
 
-// Stage 4: secant E and nu at half the peak on the way up (spec 5.5), crack initiation.
+// Stage 4: secant E and nu at half the peak on the way up (spec 5.5), from the platens and outline
+// and from the central gauges; crack initiation.
 void post_process(const LabDef& def, LabResult& r) {
   r.cracks = classify(r.events);
   const double peak = r.peak_stress;
@@ -451,6 +458,10 @@ void post_process(const LabDef& def, LabResult& r) {
       const double el = a.lateral_strain + f * (c.lateral_strain - a.lateral_strain);
       r.E = std::abs(half / ea);
       r.nu = -el / ea;
+      const double ga = a.gauge_axial_strain + f * (c.gauge_axial_strain - a.gauge_axial_strain);
+      const double gl = a.gauge_lateral_strain + f * (c.gauge_lateral_strain - a.gauge_lateral_strain);
+      r.E_gauge = std::abs(half / ga);
+      r.nu_gauge = -gl / ga;
       break;
     }
   }

@@ -89,6 +89,7 @@ struct LabRecord {
   double axial_strain = 0;       // [-]
   double lateral_strain = 0;     // [-]
   double volumetric_strain = 0;  // [-] areal: axial + lateral
+  double gauge_axial_strain = 0, gauge_lateral_strain = 0;  // [-] the central gauges' (gauge.hpp), same signs
   double axial_stress = 0;       // [Pa] sigma1 (biaxial: the platen stress, sigma3 included)
   double lateral_stress = 0;     // [Pa] sigma3 measured (biaxial), 0 otherwise
   CrackCounts cracks;
@@ -111,7 +112,9 @@ struct LabResult {
   std::vector<BreakEvent> events;    // the test's breaks (step counted from the start of loading)
   double peak_stress = 0;            // [Pa] max |axial stress| (compression: sigma1; tension: sigma_t > 0)
   double peak_strain = 0;            // [-]
-  double E = 0, nu = 0;              // secant at 50 % of the peak (biaxial: of the deviator) [Pa], [-]
+  double E = 0, nu = 0;              // secant at 50 % of the peak (biaxial: of the deviator) [Pa], [-]:
+                                     // platen travel and the middle third's outline (or the lateral walls)
+  double E_gauge = 0, nu_gauge = 0;  // the same secant read by the central gauges, as a lab reads them
   double crack_initiation_stress = 0;  // [Pa] axial stress when cracks first pass 1 % of those at peak
   CrackCounts cracks, cracks_at_peak;
   bool peak_confirmed = false;       // the strength fell past post_peak_drop of a peak with cracks

@@ -27,7 +27,7 @@ std::string stress_strain_csv(const LabResult& r) {
   std::string out = csv_line({"step", "time_s", "axial_strain", "lateral_strain", "volumetric_strain",
                               "axial_stress_MPa", "lateral_stress_MPa", "deviator_MPa", "cracks", "inter_tensile",
                               "inter_shear", "intra_tensile", "intra_shear", "platen_imbalance", "unbalanced_ratio",
-                              "platen_velocity_m_s"});
+                              "platen_velocity_m_s", "gauge_axial_strain", "gauge_lateral_strain"});
   for (const auto& x : r.records)
     out += csv_line({std::to_string(x.step), csv_number(x.time), csv_number(x.axial_strain), csv_number(x.lateral_strain),
                      csv_number(x.volumetric_strain), csv_number(to_MPa(x.axial_stress)),
@@ -35,7 +35,8 @@ std::string stress_strain_csv(const LabResult& r) {
                      std::to_string(x.cracks.total()), std::to_string(x.cracks.inter_tensile),
                      std::to_string(x.cracks.inter_shear), std::to_string(x.cracks.intra_tensile),
                      std::to_string(x.cracks.intra_shear), csv_number(x.platen_imbalance),
-                     csv_number(x.unbalanced_ratio), csv_number(x.platen_velocity)});
+                     csv_number(x.unbalanced_ratio), csv_number(x.platen_velocity), csv_number(x.gauge_axial_strain),
+                     csv_number(x.gauge_lateral_strain)});
   return out;
 }
 
@@ -61,6 +62,10 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"E_GPa", r.E / 1e9},
           {"nu", r.nu},
           {"modulus_method", "secant at 50 % of the peak"},
+          {"E_gauge_GPa", r.E_gauge / 1e9},
+          {"nu_gauge", r.nu_gauge},
+          {"gauge_method", "central gauges (middle third of the height, central 80 % of the width), secant at 50 % "
+                           "of the peak; 2D read as plane stress"},
           {"crack_initiation_MPa", to_MPa(r.crack_initiation_stress)},
           {"crack_initiation_method", "axial stress when cracks pass 1 % of those at peak"},
           {"cracks", crack_json(r.cracks)},

@@ -119,6 +119,11 @@ TEST_CASE("lab: a small UCS test is deterministic for a seed and breaks mostly g
   CHECK(c.peak_stress < 2 * a.peak_stress);
   CHECK(a.cracks.inter_tensile > a.cracks.intra_tensile);
   CHECK(a.stop_reason.find("post-peak") == 0);
+  // The central gauges miss the platens' seating and the outline's spalled edge particles: a
+  // stiffer E and a smaller nu than the platen/outline reading, as a lab's gauges give.
+  CHECK(a.E_gauge > a.E);
+  CHECK(a.nu_gauge > 0);
+  CHECK(a.nu_gauge < a.nu);
 }
 
 TEST_CASE("lab: the lateral servo holds sigma3 within 2 % through a biaxial test") {

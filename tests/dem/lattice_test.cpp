@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "dem/lab/gauge.hpp"
 #include "fixtures.hpp"
 
 using namespace gbmlab::dem;
@@ -37,7 +38,7 @@ void pair_stiffness(const World& w, Moduli& m) {
 }
 
 // Uniaxial compression by equal and opposite forces on the top and bottom rows, sides free,
-// relaxed with local damping; strain from an affine fit to interior displacements.
+// relaxed with local damping; strain read by the virtual lab's central gauges (dem/lab/gauge.hpp).
 // prestressed: linear parts (absolute mode) on slightly overlapped pairs, so they act in tension
 // too, as the closed form assumes; otherwise the linear part is negligible and the bonds carry
 // everything. The strain is taken between the unloaded and the loaded equilibrium.
@@ -58,27 +59,19 @@ Moduli relaxed(int cols, double kratio_linear, double kratio_bond, bool prestres
   w.def.new_contacts = lin;
   prepare(w);
   if (prestressed) run(w, 30000);  // the prestress relaxes into a self-equilibrated state
-  const std::vector<double> x0 = w.particles.x, y0 = w.particles.y;
+  double x_lo = w.particles.x[0], x_hi = x_lo, y_lo = w.particles.y[0], y_hi = y_lo;
+  for (std::size_t q = 0; q < w.particles.size(); ++q)
+    x_lo = std::min(x_lo, w.particles.x[q]), x_hi = std::max(x_hi, w.particles.x[q]),
+    y_lo = std::min(y_lo, w.particles.y[q]), y_hi = std::max(y_hi, w.particles.y[q]);
+  const auto gauge = place_gauge(w.particles, x_lo - R, y_lo - R, x_hi + R, y_hi + R);  // the virtual lab's gauges
   const double sigma = 1e6, f = sigma * 2 * R * t;
   for (int c = 0; c < L.cols; ++c) {
     apply_force(w, L.at(0, c), 0, f);
     apply_force(w, L.at(L.rows - 1, c), 0, -f);
   }
   run(w, 40000);
-  const int margin = cols / 5;
-  std::vector<std::uint32_t> interior;
-  for (int r = margin; r < L.rows - margin; ++r)
-    for (int c = margin; c < L.cols - margin; ++c) interior.push_back(L.at(r, c));
-  Eigen::MatrixXd X(interior.size(), 3);
-  Eigen::VectorXd ux(interior.size()), uy(interior.size());
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const auto q = interior[k];
-    X(k, 0) = 1, X(k, 1) = x0[q], X(k, 2) = y0[q];
-    ux(k) = w.particles.x[q] - x0[q];
-    uy(k) = w.particles.y[q] - y0[q];
-  }
-  const Eigen::Vector3d bx = X.colPivHouseholderQr().solve(ux), by = X.colPivHouseholderQr().solve(uy);
-  Moduli m{-sigma / by(2), -bx(1) / by(2)};
+  const auto strain = read_gauge(gauge, w.particles);
+  Moduli m{sigma / strain.axial, -strain.lateral / strain.axial};
   pair_stiffness(w, m);
   return m;
 }
