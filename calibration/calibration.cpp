@@ -221,6 +221,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
   };
   std::vector<Member> members;
   std::vector<ensemble::Job> jobs;
+  std::atomic<std::size_t> n_kept{0};  // tests found finished on disk (they say nothing about the time left)
   for (std::size_t p = 0; p < points.size(); ++p)
     for (unsigned s = first_seed; s < first_seed + n_seeds; ++s)
       for (std::size_t t = 0; t < need.size(); ++t) {
@@ -228,11 +229,14 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
         members.push_back({p, s, t, dir});
         const auto o = assignments(def, points[p]);
         const auto specimen_dir = specimens_of(p) / fmt::format("seed{}", s);
-        jobs.push_back({fmt::format("{} {} seed {} {}", kind, first_index + p, s, need[t].name), [=, &def, &need] {
+        jobs.push_back({fmt::format("{} {} seed {} {}", kind, first_index + p, s, need[t].name), [=, &def, &need, &n_kept] {
                           const auto m = dem::load_material(def.material, o);
                           if (fs::exists(dir / "summary.json")) {
                             auto kept = dem::load_lab_summary(dir / "summary.json");
-                            if (kept.value("material", std::string()) == m.file) return kept.dump();
+                            if (kept.value("material", std::string()) == m.file) {
+                              ++n_kept;
+                              return kept.dump();
+                            }
                           }
                           const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
@@ -252,9 +256,10 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
   auto progress = [&](const std::string& line) {
     if (!def.log || line.ends_with(": started")) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++finished;
-    def.log(fmt::format("{} ({} of {} tests, {:.0f} s, ~{:.0f} s left)", line, finished, jobs.size(), elapsed,
-                        elapsed / static_cast<double>(finished) * static_cast<double>(jobs.size() - finished)));
+    const auto ran = ++finished - std::min(finished, n_kept.load());
+    const auto left = jobs.size() - finished;
+    def.log(fmt::format("{} ({} of {} tests, {:.0f} s{})", line, finished, jobs.size(), elapsed,
+                        ran && left ? fmt::format(", ~{:.0f} s left", elapsed / static_cast<double>(ran) * static_cast<double>(left)) : ""));
   };
   const auto outcomes = ensemble::run_ensemble(jobs, {def.jobs, def.stop, progress});
   if (def.stop && def.stop->load()) throw Interrupted("calibration interrupted; finished tests are kept: rerun the same command");

@@ -243,6 +243,7 @@ void state_fields(Archive& a, S& st) {
 }
 
 constexpr std::uint64_t kCheckpointMagic = 0x6c61622d73746132ull;  // "lab-sta2" (with the gauges)
+constexpr std::uint64_t kOlderCheckpointMagic = 0x6c61622d73746174ull;  // "lab-stat": before the gauges
 
 void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& st) {
   BinaryWriter out;
@@ -253,13 +254,15 @@ void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& s
   write_file_atomic(cp.path, out.bytes());
 }
 
-// The test in the checkpoint, when there is one of this very test; nullopt when there is none.
+// The test in the checkpoint, when there is one of this very test; nullopt when there is none or
+// it is of an older format (the test then starts over and the next checkpoint replaces it).
 std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   if (cp.path.empty() || !std::filesystem::exists(cp.path)) return std::nullopt;
   BinaryReader in(read_file(cp.path), cp.path.string());
   std::uint64_t magic = 0;
   std::string fingerprint;
   in.get(magic);
+  if (magic == kOlderCheckpointMagic) return std::nullopt;
   if (magic != kCheckpointMagic) throw_input_error(cp.path.string(), 0, "", "not a test checkpoint");
   in.get(fingerprint);
   if (fingerprint != cp.fingerprint)

@@ -3,6 +3,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "common/error.hpp"
@@ -294,4 +297,31 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
   CHECK(cov == doctest::Approx(0.363).epsilon(0.1));
   CHECK_THROWS_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=0.1"}),
                   gbmlab::InputError);
+}
+
+TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over), a foreign file is refused") {
+  SpecimenDef d;
+  d.width = 3e-3, d.height = 6e-3, d.seed = 1;
+  const auto s = make_specimen(intact(), d);
+  LabDef L;
+  L.test = LabTest::ucs;
+  auto plain_world = build_world(s, intact());
+  const auto plain = run_lab_test(plain_world, L);
+  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / "older_checkpoint";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const LabCheckpoint cp{dir / "checkpoint.bin", "ucs", 0, 0};
+  auto write = [&](std::uint64_t magic) {
+    std::ofstream out(cp.path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&magic), sizeof magic);
+    out << "whatever followed";
+  };
+  write(0x6c61622d73746174ull);  // "lab-stat", the format before the gauges
+  auto w = build_world(s, intact());
+  const auto again = run_lab_test(w, L, {}, nullptr, cp);
+  CHECK(again.peak_stress == plain.peak_stress);
+  CHECK(again.records.size() == plain.records.size());
+  write(0x1234);
+  auto w2 = build_world(s, intact());
+  CHECK_THROWS_WITH_AS(run_lab_test(w2, L, {}, nullptr, cp), doctest::Contains("not a test checkpoint"), gbmlab::InputError);
 }
