@@ -255,7 +255,8 @@ void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& s
 }
 
 // The test in the checkpoint, when there is one of this very test; nullopt when there is none or
-// it is of an older format (the test then starts over and the next checkpoint replaces it).
+// it is of an older format or marks a finished loading (the test then starts over and the next
+// checkpoint replaces it).
 std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   if (cp.path.empty() || !std::filesystem::exists(cp.path)) return std::nullopt;
   BinaryReader in(read_file(cp.path), cp.path.string());
@@ -271,6 +272,7 @@ std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   LabState st;
   state_fields(in, st);
   if (!in.at_end()) throw_input_error(cp.path.string(), 0, "", "trailing bytes: not a whole checkpoint");
+  if (st.stage == LabState::done) return std::nullopt;  // written on an interruption before 2026-12-16: not resumable
   return st;
 }
 
@@ -439,7 +441,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
   if (st.sigma3_n) r.sigma3_mean = st.sigma3_sum / static_cast<double>(st.sigma3_n);
   r.events.assign(w.events.begin() + static_cast<std::ptrdiff_t>(st.events0), w.events.end());
   for (auto& e : r.events) e.step -= st.load0;
-  st.stage = LabState::done;
+  if (!r.interrupted) st.stage = LabState::done;  // interrupted: the checkpoint continues the loading
 }
 
 // Stage 4: secant E and nu at half the peak on the way up (spec 5.5), from the platens and outline
@@ -486,6 +488,7 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
   LabState st;
   if (auto resumed = read_checkpoint(checkpoint, w)) {
     st = std::move(*resumed);
+    st.r.interrupted = false;  // a checkpoint written when interrupted: that interruption is over
   } else {
     st.step0 = w.step;
     st.rig = set_up_boundaries(w, def);

@@ -2,6 +2,7 @@
 // the servo, and material files.
 #include <doctest/doctest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -324,4 +325,36 @@ TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts o
   write(0x1234);
   auto w2 = build_world(s, intact());
   CHECK_THROWS_WITH_AS(run_lab_test(w2, L, {}, nullptr, cp), doctest::Contains("not a test checkpoint"), gbmlab::InputError);
+}
+
+TEST_CASE("lab: a test interrupted (Ctrl-C) and resumed from its checkpoint gives the uninterrupted run's bits") {
+  // The checkpoint written at the interruption once carried the interruption into the resumed
+  // run, which then stopped at once and could never finish.
+  SpecimenDef d;
+  d.width = 3e-3, d.height = 6e-3, d.seed = 2;
+  const auto s = make_specimen(intact(), d);
+  LabDef L;
+  L.test = LabTest::ucs;
+  L.progress_seconds = 0;  // a progress call every record: the interruption comes at a known one
+  auto plain_world = build_world(s, intact());
+  const auto plain = run_lab_test(plain_world, L);
+  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / "interrupted_checkpoint";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const LabCheckpoint cp{dir / "checkpoint.bin", "ucs", 0, 0};
+  std::atomic<bool> stop{false};
+  int calls = 0;
+  auto w = build_world(s, intact());
+  const auto first = run_lab_test(w, L, [&](const LabProgress&) { stop = ++calls == 20; }, &stop, cp);
+  REQUIRE(first.interrupted);
+  REQUIRE(std::filesystem::exists(cp.path));
+  stop = false;
+  auto w2 = build_world(s, intact());
+  const auto resumed = run_lab_test(w2, L, {}, &stop, cp);
+  CHECK_FALSE(resumed.interrupted);
+  CHECK(resumed.peak_stress == plain.peak_stress);
+  CHECK(resumed.steps == plain.steps);
+  REQUIRE(resumed.records.size() == plain.records.size());
+  CHECK(resumed.records.back().axial_stress == plain.records.back().axial_stress);
+  CHECK_FALSE(std::filesystem::exists(cp.path));  // removed once finished
 }
