@@ -21,10 +21,10 @@ std::vector<std::uint64_t> candidate_pairs(std::span<const double> x, std::span<
   }
   // Any pair within reach sits in the same or an adjacent cell.
   double h = 2 * rmax + skin;
-  auto cells_along = [&](double extent) { return static_cast<std::size_t>(std::floor(extent / h)) + 1; };
+  auto cells_along = [&](double extent) { return std::floor(extent / h) + 1; };  // in double: any extent
   // A few far-flung particles must not make the grid huge: coarsen until it has O(N) cells.
-  while (cells_along(xmax - xmin) * cells_along(ymax - ymin) > 4 * n + 16) h *= 2;
-  const std::size_t nx = cells_along(xmax - xmin), ny = cells_along(ymax - ymin);
+  while (cells_along(xmax - xmin) * cells_along(ymax - ymin) > static_cast<double>(4 * n + 16)) h *= 2;
+  const auto nx = static_cast<std::size_t>(cells_along(xmax - xmin)), ny = static_cast<std::size_t>(cells_along(ymax - ymin));
 
   std::vector<std::uint32_t> cell_of(n), start(nx * ny + 1, 0), members(n);
   for (std::size_t p = 0; p < n; ++p) {
