@@ -180,6 +180,7 @@ HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::Diag
   HiddenEffectSummary s;
   s.labels = {"none"};
   for (const auto& e : HbGsiModel(100, 10, 70).effects()) s.labels.push_back(e.name);
+  s.alpha_per_candidate = def.alpha / static_cast<double>(s.labels.size() - 1);
   for (const auto& truth : s.labels)
     for (unsigned seed = 1; seed <= seeds; ++seed) {
       HiddenEffectOutcome o;
@@ -226,16 +227,19 @@ namespace gbmlab::rockmass {
 
 std::string power_markdown(const HiddenEffectSummary& s) {
   const double edges[] = {0, 1, 2, 3, 5, std::numeric_limits<double>::infinity()};
+  const double root_c = gsl_cdf_ugaussian_Qinv(0.5 * s.alpha_per_candidate);  // sqrt of the chi2_1 critical value
+  auto ceiling = [&](double z) { return gsl_cdf_ugaussian_P(z - root_c) + gsl_cdf_ugaussian_P(-z - root_c); };
   std::string out = "| effect size / its std. error | 0-1 | 1-2 | 2-3 | 3-5 | > 5 |\n|---|---:|---:|---:|---:|---:|\n";
   for (const auto& truth : s.labels) {
     if (truth == "none") continue;
     out += "| " + truth + " |";
     for (int b = 0; b < 5; ++b) {
       int n = 0, right = 0;
+      double ideal = 0;
       for (const auto& o : s.outcomes)
         if (o.truth == truth && std::isfinite(o.size_z) && o.size_z >= edges[b] && o.size_z < edges[b + 1])
-          ++n, right += o.named_right;
-      out += n ? fmt::format(" {}/{} |", right, n) : std::string(" – |");
+          ++n, right += o.named_right, ideal += ceiling(o.size_z);
+      out += n ? fmt::format(" {}/{} (reference {:.0f} %) |", right, n, 100 * ideal / n) : std::string(" – |");
     }
     out += "\n";
   }

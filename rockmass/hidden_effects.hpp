@@ -58,12 +58,18 @@ struct HiddenEffectSummary {
   std::map<std::string, std::map<std::string, int>> confusion;  // truth -> named -> count
   std::map<std::string, int> trials, named_right, recovered;
   std::vector<HiddenEffectOutcome> outcomes;
+  double alpha_per_candidate = 0;  // the level each candidate's test is held to (alpha / candidates)
 };
 
 HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& def = {},
                                              const TrialVariant& variant = {});
 std::string confusion_markdown(const HiddenEffectSummary& summary);
-// Named right against the effect's size in units of its standard error (bins 0-1, 1-2, 2-3, 3-5, > 5).
+// Named right against the effect's size in units of its standard error (bins 0-1, 1-2, 2-3, 3-5, > 5),
+// each cell beside a reference: the power a one-degree-of-freedom chi-square test at
+// alpha_per_candidate would have on the same trials' sizes if each were exactly z standard errors
+// from absent, P(chi2_1(z^2) > c) = Phi(z - sqrt c) + Phi(-z - sqrt c), averaged over the cell's
+// trials. Far below it: the workflow loses power (localisation, a competing effect); above it:
+// the fit's standard errors are conservative.
 std::string power_markdown(const HiddenEffectSummary& summary);
 
 }  // namespace gbmlab::rockmass
