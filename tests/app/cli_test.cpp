@@ -190,6 +190,12 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto slower = gbmlab(suite + " --force --platen-velocity 0.025");
   CHECK(slower.code == 1);
   CHECK(slower.out.find("platen_velocity_m_s") != std::string::npos);
+  // ... nor one of another specimen size (issue 14's probe, item 6: the header claimed the new size).
+  auto resized_suite = suite;
+  resized_suite.replace(resized_suite.find("4x10"), 4, "4x12");
+  const auto resized = gbmlab(resized_suite + " --force");
+  CHECK(resized.code == 1);
+  CHECK(resized.out.find("kept run used 4 x 10 mm, this suite 4 x 12 mm") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 2);
   // Every dem command prints JSON on request: here the suite's rows.
@@ -267,4 +273,21 @@ TEST_CASE("cli: a test killed (SIGKILL) at a random moment and resumed gives the
     CHECK_FALSE(std::filesystem::exists(run / "checkpoint.bin"));  // removed once finished
   }
   CHECK(killed_with_checkpoint >= 3);  // most kills hit a run that had written a checkpoint
+}
+
+TEST_CASE("cli: Ctrl-C during genesis exits 130 with a message and writes nothing") {
+  // Issue 14's probe, item 11: the process died by the signal, silently.
+  const auto dir = scratch("cli_genesis_interrupt");
+  const std::string run = std::string(GBMLAB_BINARY_DIR "/gbmlab") + " dem specimen --material " GBMLAB_SOURCE_DIR
+                          "/data/dem/marble_intact.toml --no-plot --out " + (dir / "spec").string();
+  const std::string script = "bash -c '" + run + " > " + (dir / "said").string() +
+                             " 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo $? > " + (dir / "code").string() + "'";
+  REQUIRE(std::system(script.c_str()) == 0);
+  std::ifstream code_in(dir / "code"), said_in(dir / "said");
+  int code = -1;
+  code_in >> code;
+  const std::string said((std::istreambuf_iterator<char>(said_in)), std::istreambuf_iterator<char>());
+  CHECK(code == 130);  // a full-size genesis takes tens of seconds: still running at 2 s
+  CHECK(said.find("interrupted during genesis; nothing was written") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "spec"));
 }
