@@ -291,3 +291,29 @@ TEST_CASE("cli: Ctrl-C during genesis exits 130 with a message and writes nothin
   CHECK(said.find("interrupted during genesis; nothing was written") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "spec"));
 }
+
+TEST_CASE("cli: a suite interrupted by Ctrl-C and rerun gives the uninterrupted suite's table, never the interrupted row") {
+  // Issue 14's probe, item 1: the rerun kept the interrupted UCS test (16.9 MPa of 89.35) as finished.
+  const auto dir = scratch("cli_suite_interrupt");
+  const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+                            "--sigma3-MPa 0,4 --seeds 1 --jobs 1 --no-plot --out ";
+  REQUIRE(gbmlab(suite + (dir / "whole").string()).code == 0);
+  const std::string script = "bash -c '" + std::string(GBMLAB_BINARY_DIR "/gbmlab ") + suite + (dir / "cut").string() +
+                             " > /dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid; echo $? > " +
+                             (dir / "code").string() + "'";
+  REQUIRE(std::system(script.c_str()) == 0);
+  std::ifstream code_in(dir / "code");
+  int code = -1;
+  code_in >> code;
+  CHECK(code == 130);
+  CHECK_FALSE(std::filesystem::exists(dir / "cut" / "triaxial.csv"));  // no table from an unfinished suite
+  REQUIRE(gbmlab(suite + (dir / "cut").string()).code == 0);            // the same command again
+  auto rows = [](const std::filesystem::path& f) {
+    std::ifstream in(f);
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind('#', 0) != 0) out += line + "\n";
+    return out;
+  };
+  CHECK(rows(dir / "cut" / "triaxial.csv") == rows(dir / "whole" / "triaxial.csv"));
+}
