@@ -200,6 +200,18 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
     if (!r.ok) throw std::runtime_error(fmt::format("{}: {}", r.name, r.error));
 }
 
+// A compression test whose stress still rose at the strain limit has no strength to compare (a
+// bond set so strong in shear that a confined specimen only deformed elastically once read 1318
+// MPa at 2 % strain): a failed evaluation, not a number for the surrogates. A plateau reached
+// before the limit (a ductile specimen) is a strength.
+const json& measured_strength(const json& summary, const dem::LabDef& def) {
+  if (summary.at("test") != "tension" && summary.at("stop_reason") == "strain limit" &&
+      !summary.at("peak_confirmed").get<bool>() && summary.at("peak_axial_strain").get<double>() >= 0.98 * def.strain_limit)
+    throw NumericalFailure(fmt::format("no peak before the strain limit ({:.4g} MPa at axial strain {:.3g}): no strength to compare",
+                                       summary.at("sigma1_MPa").get<double>(), summary.at("peak_axial_strain").get<double>()));
+  return summary;
+}
+
 // Evaluates points (every seed, every test), through the ensemble; finished tests are kept.
 std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
                                  std::size_t first_index, const std::string& kind, const fs::path& specimens,
@@ -235,7 +247,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                             auto kept = dem::load_lab_summary(dir / "summary.json");
                             if (kept.value("material", std::string()) == m.file) {
                               ++n_kept;
-                              return kept.dump();
+                              return measured_strength(kept, need[t].def).dump();
                             }
                           }
                           const auto spec = dem::load_specimen(specimen_dir);
@@ -246,7 +258,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           if (r.interrupted) throw Interrupted("interrupted");
                           auto summary = dem::lab_summary(r, spec, m.file);
                           write_file_atomic(dir / "summary.json", json_text(summary) + "\n");
-                          return summary.dump();
+                          return measured_strength(summary, need[t].def).dump();
                         }});
       }
   // A line per finished test, with the batch's count and an estimate of what is left (a batch of

@@ -91,3 +91,19 @@ TEST_CASE("calibration: synthetic recovery on 4 x 10 mm specimens, three hidden 
     CHECK(s_b <= c.consistent[1].upper);
   }
 }
+
+TEST_CASE("calibration: a confined test still rising at the strain limit is a failed evaluation, not a strength") {
+  // Bonds this strong in shear leave a 35 MPa biaxial specimen elastic up to the strain limit;
+  // its "peak" (~1 GPa at 2 % strain) once went into the surrogates as a strength.
+  CalibrationDef def;
+  def.material = kIntact;
+  def.free = {parse_free_key("parallel_bond.c_Pa=1e9:2e9", kIntact, {}), parse_free_key("smooth_joint.c_b_Pa=1e9:2e9", kIntact, {})};
+  def.overrides = {"parallel_bond.sigma_c_Pa=1e9", "smooth_joint.sigma_b_Pa=1e9"};
+  def.targets = {{"sigma1_MPa@35", 185, 9, 35}};
+  def.width = 3e-3, def.height = 6e-3;
+  def.out = scratch("calibration_no_peak");
+  const auto e = evaluate_points(def, {{1.5e9, 1.5e9}}, 0, "e", 1, 1);
+  REQUIRE(e.size() == 1);
+  CHECK_FALSE(e[0].ok);
+  CHECK(e[0].error.find("no peak before the strain limit") != std::string::npos);
+}
