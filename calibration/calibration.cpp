@@ -600,8 +600,11 @@ void write_calibration(const Calibration& c) {
                           c.confirmation.ok && !c.confirmation.values.empty() ? fmt::format("{:.4g} ± {:.2g}", c.confirmation.responses.at(t.name), c.confirmation.spread.at(t.name)) : "–");
   report += "\n| free key | lower | upper | result | consistent with the targets |\n|---|---:|---:|---:|---|\n";
   for (std::size_t k = 0; k < def.free.size(); ++k)
-    report += fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} – {:.4g} |\n", def.free[k].label(), def.free[k].lower,
-                          def.free[k].upper, best.values[k], c.consistent[k].lower, c.consistent[k].upper);
+    report += fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} | {} |\n", def.free[k].label(), def.free[k].lower,
+                          def.free[k].upper, best.values[k],
+                          c.consistent[k].lower <= c.consistent[k].upper
+                              ? fmt::format("{:.4g} – {:.4g}", c.consistent[k].lower, c.consistent[k].upper)
+                              : std::string("none: no vector meets every target"));
   report += "\nSensitivities at the result (elasticities from the surrogate):\n\n" + md +
             fmt::format("\nCalibrated material: `calibrated.toml` (`{}` with {}).\n", def.material.string(), fmt::join(c.overrides, ", "));
   out.add("calibration.md", report);
