@@ -253,7 +253,8 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
                           fs::create_directories(dir);
-                          const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name, 0, 60};
+                          // A point's folder is named by its index: a checkpoint of another material there is stale.
+                          const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name, 0, 60, true};
                           const auto r = dem::run_lab_test(w, need[t].def, {}, def.stop, cp);
                           if (r.interrupted) throw Interrupted("interrupted");
                           auto summary = dem::lab_summary(r, spec, m.file);

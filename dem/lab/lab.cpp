@@ -266,6 +266,7 @@ std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   if (magic == kOlderCheckpointMagic) return std::nullopt;
   if (magic != kCheckpointMagic) throw_input_error(cp.path.string(), 0, "", "not a test checkpoint");
   in.get(fingerprint);
+  if (fingerprint != cp.fingerprint && cp.replace_foreign) return std::nullopt;
   if (fingerprint != cp.fingerprint)
     throw_input_error(cp.path.string(), 0, "", "a checkpoint of another test ({}); remove it or use another folder", fingerprint);
   read_world(in, w);

@@ -134,6 +134,8 @@ struct LabCheckpoint {
   std::string fingerprint;          // what test this is (material, specimen, settings)
   std::int64_t every_steps = 0;     // 0: not by steps
   double every_seconds = 60;        // [s]; 0: not by time
+  bool replace_foreign = false;     // a checkpoint of another test is set aside, not an error (for a
+                                    // folder its owner reuses, e.g. a calibration's evaluation index)
 };
 
 // Runs the test on w (particles and contacts of a specimen; walls are added here), in four stages:

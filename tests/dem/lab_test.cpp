@@ -300,7 +300,7 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
                   gbmlab::InputError);
 }
 
-TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over), a foreign file is refused") {
+TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over); one of another test or a foreign file is refused") {
   SpecimenDef d;
   d.width = 3e-3, d.height = 6e-3, d.seed = 1;
   const auto s = make_specimen(intact(), d);
@@ -322,6 +322,19 @@ TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts o
   const auto again = run_lab_test(w, L, {}, nullptr, cp);
   CHECK(again.peak_stress == plain.peak_stress);
   CHECK(again.records.size() == plain.records.size());
+  // A checkpoint of another test: an error, unless its folder's owner says such a one is stale.
+  {
+    auto w1 = build_world(s, intact());
+    const LabCheckpoint other{cp.path, "another test", 0, 0};
+    std::atomic<bool> stop{true};  // stopped at once: the checkpoint of "another test" stays
+    REQUIRE(run_lab_test(w1, L, {}, &stop, other).interrupted);
+    auto w3 = build_world(s, intact());
+    CHECK_THROWS_WITH_AS(run_lab_test(w3, L, {}, nullptr, cp), doctest::Contains("a checkpoint of another test"), gbmlab::InputError);
+    auto w4 = build_world(s, intact());
+    auto replacing = cp;
+    replacing.replace_foreign = true;
+    CHECK(run_lab_test(w4, L, {}, nullptr, replacing).peak_stress == plain.peak_stress);
+  }
   write(0x1234);
   auto w2 = build_world(s, intact());
   CHECK_THROWS_WITH_AS(run_lab_test(w2, L, {}, nullptr, cp), doctest::Contains("not a test checkpoint"), gbmlab::InputError);
