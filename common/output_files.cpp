@@ -2,6 +2,9 @@
 
 #include <fstream>
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include "common/error.hpp"
 
 namespace gbmlab {
@@ -33,7 +36,8 @@ void OutputSet::commit() const {
 void check_folder_writable(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path existing = fs::absolute(dir, ec), created;  // created: the highest folder this check makes
+  const fs::path target = fs::absolute(dir, ec);
+  fs::path existing = target, created;  // created: the highest folder this check makes
   while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.parent_path()) {
     created = existing;
     existing = existing.parent_path();
@@ -42,12 +46,21 @@ void check_folder_writable(const std::filesystem::path& dir) {
     if (created.empty()) throw_input_error(dir.string(), 0, "", "exists and is not a folder");
     throw_input_error(existing.string(), 0, "", "not a folder, so {} cannot be made under it", dir.string());
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
-  const auto probe = dir / ".gbmlab_write_check";
-  const bool writable = static_cast<bool>(std::ofstream(probe));
+  // Other processes (MPI ranks of the same command) may check the same folder at once: a probe of
+  // this process's own, a retry if the folder vanished under it, and only empty folders removed.
+  const auto probe = target / fmt::format(".gbmlab_write_check.{}", getpid());
+  bool writable = false;
+  for (int attempt = 0; attempt < 3 && !writable; ++attempt) {
+    fs::create_directories(target, ec);
+    if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
+    writable = static_cast<bool>(std::ofstream(probe));
+  }
   fs::remove(probe, ec);
-  if (!created.empty()) fs::remove_all(created, ec);
+  if (!created.empty())
+    for (auto p = target;; p = p.parent_path()) {
+      fs::remove(p, ec);  // fails, harmlessly, on a folder that is not empty
+      if (p == created || p == p.parent_path()) break;
+    }
   if (!writable) throw_input_error(dir.string(), 0, "", "cannot write files in this folder");
 }
 
