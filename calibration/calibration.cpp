@@ -269,7 +269,8 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
   auto progress = [&](const std::string& line) {
     if (!def.log || line.ends_with(": started")) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto ran = ++finished - std::min(finished, n_kept.load());
+    ++finished;
+    const auto ran = finished - std::min(finished, n_kept.load());
     const auto left = jobs.size() - finished;
     def.log(fmt::format("{} ({} of {} tests, {:.0f} s{})", line, finished, jobs.size(), elapsed,
                         ran && left ? fmt::format(", ~{:.0f} s left", elapsed / static_cast<double>(ran) * static_cast<double>(left)) : ""));
