@@ -269,11 +269,13 @@ std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   if (fingerprint != cp.fingerprint && cp.replace_foreign) return std::nullopt;
   if (fingerprint != cp.fingerprint)
     throw_input_error(cp.path.string(), 0, "", "a checkpoint of another test ({}); remove it or use another folder", fingerprint);
-  read_world(in, w);
+  World saved = w;  // w stays the fresh specimen unless the checkpoint is taken
+  read_world(in, saved);
   LabState st;
   state_fields(in, st);
   if (!in.at_end()) throw_input_error(cp.path.string(), 0, "", "trailing bytes: not a whole checkpoint");
   if (st.stage == LabState::done) return std::nullopt;  // written on an interruption before 2026-12-16: not resumable
+  w = std::move(saved);
   return st;
 }
 
