@@ -200,10 +200,10 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
     if (!r.ok) throw std::runtime_error(fmt::format("{}: {}", r.name, r.error));
 }
 
-// A compression test whose stress still rose at the strain limit has no strength to compare (a
-// bond set so strong in shear that a confined specimen only deformed elastically once read 1318
-// MPa at 2 % strain): a failed evaluation, not a number for the surrogates. A plateau reached
-// before the limit (a ductile specimen) is a strength.
+// A compression test whose stress still rose at the strain limit has no strength to compare
+// (bonds too strong to break under the confinement: the specimen only deforms elastically): a
+// failed evaluation, not a number for the surrogates. A plateau reached before the limit (a
+// ductile specimen) is a strength.
 const json& measured_strength(const json& summary, const dem::LabDef& def) {
   if (summary.at("test") != "tension" && summary.at("stop_reason") == "strain limit" &&
       !summary.at("peak_confirmed").get<bool>() && summary.at("peak_axial_strain").get<double>() >= 0.98 * def.strain_limit)
