@@ -32,6 +32,20 @@ const Specimen& small_specimen() {
   return s;
 }
 
+// A 3 x 6 mm specimen (seconds per test) and an empty scratch folder, for the checkpoint tests.
+Specimen tiny_specimen(std::uint64_t seed) {
+  SpecimenDef d;
+  d.width = 3e-3, d.height = 6e-3, d.seed = seed;
+  return make_specimen(intact(), d);
+}
+
+std::filesystem::path fresh_folder(const char* name) {
+  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 }  // namespace
 
 TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a low locked-in stress") {
@@ -301,16 +315,12 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
 }
 
 TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over); one of another test or a foreign file is refused") {
-  SpecimenDef d;
-  d.width = 3e-3, d.height = 6e-3, d.seed = 1;
-  const auto s = make_specimen(intact(), d);
+  const auto s = tiny_specimen(1);
   LabDef L;
   L.test = LabTest::ucs;
   auto plain_world = build_world(s, intact());
   const auto plain = run_lab_test(plain_world, L);
-  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / "older_checkpoint";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = fresh_folder("older_checkpoint");
   const LabCheckpoint cp{dir / "checkpoint.bin", "ucs", 0, 0};
   auto write = [&](std::uint64_t magic) {
     std::ofstream out(cp.path, std::ios::binary);
@@ -343,17 +353,13 @@ TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts o
 TEST_CASE("lab: a test interrupted (Ctrl-C) and resumed from its checkpoint gives the uninterrupted run's bits") {
   // The checkpoint written at the interruption once carried the interruption into the resumed
   // run, which then stopped at once and could never finish.
-  SpecimenDef d;
-  d.width = 3e-3, d.height = 6e-3, d.seed = 2;
-  const auto s = make_specimen(intact(), d);
+  const auto s = tiny_specimen(2);
   LabDef L;
   L.test = LabTest::ucs;
   L.progress_seconds = 0;  // a progress call every record: the interruption comes at a known one
   auto plain_world = build_world(s, intact());
   const auto plain = run_lab_test(plain_world, L);
-  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / "interrupted_checkpoint";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = fresh_folder("interrupted_checkpoint");
   const LabCheckpoint cp{dir / "checkpoint.bin", "ucs", 0, 0};
   std::atomic<bool> stop{false};
   int calls = 0;
