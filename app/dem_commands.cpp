@@ -30,6 +30,9 @@ void run_scene_command(const SceneOptions& o) {
   fmt::print(stderr, "gbmlab dem: {} particles, {} contacts, {} walls; dt = {:.4g} s ({} critical {:.4g} s); {} steps, {} threads\n",
              w.particles.size(), w.contacts.size(), w.walls.size(), w.dt, w.def.dt ? "given," : "auto,", w.dt_critical,
              scene.steps, omp_get_max_threads());
+  if (const double bytes = dem::history_bytes_estimate(scene); bytes > 1e8)
+    fmt::print(stderr, "gbmlab dem: warning: history.csv will take up to about {:.0f} MB ({} steps, a row every {}); "
+                       "raise output_every in {} to write less\n", bytes * 1e-6, scene.steps, scene.output_every, o.scene);
   InterruptScope interrupt;
   dem::SceneResult result;
   try {

@@ -370,12 +370,26 @@ std::string contacts_csv(const World& w) {
   return out;
 }
 
+double history_bytes_estimate(const Scene& scene) {
+  const double rows = 2 + static_cast<double>(scene.steps) / static_cast<double>(scene.output_every);
+  return rows * 24.0 * static_cast<double>(6 + 2 * scene.world.walls.size());
+}
+
 SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force,
                       const std::function<void(const SceneProgress&)>& progress, const std::atomic<bool>* stop) {
   OutputSet finals(dir, force);
   for (const auto& name : scene_output_files()) finals.reserve(name);
   finals.check_writable();
   std::error_code ec;
+  auto existing = std::filesystem::absolute(dir, ec);
+  while (!ec && !std::filesystem::exists(existing) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  const auto disk = std::filesystem::space(existing, ec);
+  if (!ec && history_bytes_estimate(scene) > static_cast<double>(disk.available))
+    throw_input_error(scene.file, 0, "output_every",
+                      "{} steps every {} would write about {:.3g} GB of history; {} has {:.3g} GB free: write less often",
+                      scene.steps, scene.output_every, history_bytes_estimate(scene) * 1e-9, existing.string(),
+                      static_cast<double>(disk.available) * 1e-9);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
 

@@ -39,10 +39,14 @@ struct SceneResult {
   double wall_seconds = 0;
 };
 
+// Bytes history.csv will take: a row per output_every steps, a number at up to 24 characters.
+double history_bytes_estimate(const Scene& scene);
+
 // Output files a scene run writes into its folder.
 std::vector<std::string> scene_output_files();
 
-// Runs the scene into dir (refusing to overwrite unless force). progress is called about every
+// Runs the scene into dir (refusing to overwrite unless force, or a history larger than the disk's
+// free space before the first step). progress is called about every
 // two seconds of wall time; stop, when set, ends the run at the next step, keeping the outputs.
 SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force,
                       const std::function<void(const SceneProgress&)>& progress = {},

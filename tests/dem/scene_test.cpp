@@ -1,11 +1,15 @@
 // The JSON scene format: strict validation naming fields, and the output files of a run.
 #include <doctest/doctest.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "dem/engine/scene.hpp"
 
 using namespace gbmlab;
@@ -82,6 +86,10 @@ TEST_CASE("scene: a run writes the four outputs with their columns, and refuses 
   CHECK(history.rows().size() == 101);  // step 0 and every 200 steps
   CHECK(history.find_column("kinetic_J").has_value());
   CHECK(history.find_column("strain_J").has_value());
+  // The estimate behind the large-history warning and the free-space refusal is an upper bound, not a wild one.
+  const double written = static_cast<double>(std::filesystem::file_size(dir / "history.csv"));
+  CHECK(history_bytes_estimate(s) >= written);
+  CHECK(history_bytes_estimate(s) <= 3 * written);
 
   auto again = load_scene(GBMLAB_SOURCE_DIR "/dem/examples/two_disk_bond.json");
   CHECK_THROWS_WITH_AS(run_scene(again, dir, false), doctest::Contains("refusing to overwrite"), InputError);
@@ -96,4 +104,27 @@ TEST_CASE("scene: a stop request ends the run early with consistent outputs") {
   CHECK(result.interrupted);
   CHECK(result.steps_done == 0);
   CHECK(CsvTable::read(dir / "particles.csv").rows().size() == 2);
+}
+
+TEST_CASE("scene: interrupted part-way with a history row every step (issue 14, item 13), no row is written twice") {
+  auto text = read_file(GBMLAB_SOURCE_DIR "/dem/examples/two_disk_bond.json");
+  text.replace(text.find("\"steps\": 20000"), 14, "\"steps\": 10000000");
+  text.replace(text.find("\"output_every\": 200"), 19, "\"output_every\": 1");
+  auto s = parse_scene(text, "two_disk_every_step.json");
+  const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / "scene_stop_rows";
+  std::filesystem::remove_all(dir);
+  std::atomic<bool> stop{false};
+  std::thread ctrl_c([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stop = true;
+  });
+  const auto result = run_scene(s, dir, false, {}, &stop);
+  ctrl_c.join();
+  REQUIRE(result.interrupted);
+  const auto history = CsvTable::read(dir / "history.csv");
+  const auto step = history.column("step");
+  REQUIRE(history.rows().size() >= 2);
+  for (std::size_t k = 1; k < history.rows().size(); ++k)
+    CHECK(history.number(history.rows()[k], step) > history.number(history.rows()[k - 1], step));
+  CHECK(history.number(history.rows().back(), step) == static_cast<double>(result.steps_done));
 }
