@@ -204,7 +204,7 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(as_json["rows"][0]["test"] == "tension");
 }
 
-TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.csv; a failed member is reported, the rest finish") {
+TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.csv, a failed member is reported, the rest finish") {
   const auto dir = scratch("cli_ensemble");
   const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
                             "--sigma3-MPa 0,4 --tension --seeds 2 --no-plot --out ";

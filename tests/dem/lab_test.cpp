@@ -65,7 +65,7 @@ TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a lo
   }
 }
 
-TEST_CASE("grains: two sizes in equal numbers; Laguerre cells tile the box; 2 mm grains hold most of the area") {
+TEST_CASE("grains: two sizes in equal numbers, Laguerre cells tile the box, 2 mm grains hold most of the area") {
   const auto& s = small_specimen();
   // Two classes (genesis scales the radii a little, so sizes are near 0.5 and 1 mm, not exact).
   int small = 0;
@@ -155,7 +155,7 @@ TEST_CASE("lab: the lateral servo holds sigma3 within 2 % through a biaxial test
   CHECK(r.peak_stress > 0);
 }
 
-TEST_CASE("materials: the shipped files differ only in their smooth joints; bad files name the key and line") {
+TEST_CASE("materials: the shipped files differ only in their smooth joints, bad files name the key and line") {
   const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml");
   CHECK(g.joint.stiffness_factor == 0.023);
   CHECK(g.joint.phi_b_deg == 75.0);
@@ -275,7 +275,7 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   CHECK(fastest <= 8 * 0.0125 * (1 + 1e-12));
 }
 
-TEST_CASE("lab: a start-up fluctuation is not a peak; the post-peak stop needs a real one") {
+TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a real one") {
   // A biaxial test at the slow reference rate once stopped after 3,413 steps on the start-up
   // fluctuation of the deviator (0.1 MPa) and reported it as the strength.
   auto w = build_world(small_specimen(), intact());
@@ -290,7 +290,7 @@ TEST_CASE("lab: a start-up fluctuation is not a peak; the post-peak stop needs a
   if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
 }
 
-TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unbonded; Weibull grains have mean-1 strengths of its spread") {
+TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unbonded, Weibull grains have mean-1 strengths of its spread") {
   auto damaged = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.damage_fraction=0.3"});
   const auto w = build_world(small_specimen(), damaged);
   const auto& joints = w.contacts.of<SmoothJoint>();
@@ -314,7 +314,7 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
                   gbmlab::InputError);
 }
 
-TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over); one of another test or a foreign file is refused") {
+TEST_CASE("lab: a checkpoint of the older format is set aside (the test starts over), one of another test or a foreign file is refused") {
   const auto s = tiny_specimen(1);
   LabDef L;
   L.test = LabTest::ucs;

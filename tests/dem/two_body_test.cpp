@@ -40,7 +40,7 @@ void drive(World& w, double vx, double vy, double distance) {
 
 }  // namespace
 
-TEST_CASE("two disks: static compression gives F = kn overlap under both stiffness rules; slip at mu Fn") {
+TEST_CASE("two disks: static compression gives F = kn overlap under both stiffness rules, slip at mu Fn") {
   for (auto rule : {StiffnessConvention::pfc4, StiffnessConvention::pfc5}) {
     const double RA = 1e-3, RB = 2e-3, E = 1e9;
     auto w = two_disks(RA, RB);

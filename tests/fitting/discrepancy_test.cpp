@@ -73,7 +73,7 @@ TEST_CASE("discrepancy: plain noise around the base model gets no effect") {
   CHECK(false_alarms <= 2);
 }
 
-TEST_CASE("discrepancy: serial and parallel candidates give the same diagnosis; evaluations are cached") {
+TEST_CASE("discrepancy: serial and parallel candidates give the same diagnosis, evaluations are cached") {
   const Toy toy;
   const auto obs = data(0.05, 0, 5, 3);
   const auto a = diagnose(toy, obs, {.parallel = false});

@@ -8,7 +8,7 @@
 
 using namespace gbmlab::fitting;
 
-TEST_CASE("design: Sobol points fill the cube evenly; bounds map both ways, log where asked") {
+TEST_CASE("design: Sobol points fill the cube evenly, bounds map both ways, log where asked") {
   const auto pts = sobol_unit(64, 3);
   REQUIRE(pts.size() == 64);
   for (std::size_t d = 0; d < 3; ++d) {

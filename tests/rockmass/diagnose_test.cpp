@@ -23,7 +23,7 @@ TEST_CASE("diagnose: uniaxial tensile strength of an envelope") {
   CHECK(uniaxial_tensile_strength_MPa(hb) == doctest::Approx(74 * (6.6 - std::sqrt(6.6 * 6.6 + 4)) / 2).epsilon(1e-9));
 }
 
-TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of trials; none reports none") {
+TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of trials, none reports none") {
   const auto s = run_hidden_effect_trials(10);
   MESSAGE(confusion_markdown(s));
   for (const auto& label : s.labels) {

@@ -23,7 +23,7 @@ TEST_CASE("Zhang-Zhu: Hoek-Brown itself under conventional triaxial stress, stro
   CHECK(sigma1_zhang_zhu_MPa(hb, 50, 0) > sigma1_zhang_zhu_MPa(hb, 25, 0));
 }
 
-TEST_CASE("lab data: true-triaxial rows are kept apart; sigma2 outside [sigma3, sigma1] and one sigma2 level are errors") {
+TEST_CASE("lab data: true-triaxial rows are kept apart, sigma2 outside [sigma3, sigma1] and one sigma2 level are errors") {
   const auto d = parse_lab_csv("sigma3_MPa,sigma1_MPa,sigma2_MPa\n0,100,0\n10,180,10\n10,200,40\n10,210,80\n", "t.csv");
   CHECK(d.points.size() == 2);
   REQUIRE(d.true_triaxial.size() == 2);
@@ -59,7 +59,7 @@ std::pair<LabData, LabData> zigong() {
 }
 }  // namespace
 
-TEST_CASE("Zigong sandstone: the conventional rows in two halves name nothing; the true-triaxial rows name intermediate_stress") {
+TEST_CASE("Zigong sandstone: the conventional rows in two halves name nothing, the true-triaxial rows name intermediate_stress") {
   const auto [conventional, polyaxial] = zigong();
   REQUIRE(conventional.points.size() == 21);
   REQUIRE(polyaxial.true_triaxial.size() + polyaxial.points.size() == 20);

@@ -32,7 +32,7 @@ TEST_CASE("lab data: the shipped marble files read with their provenance") {
   CHECK(mean_ucs_MPa(intact).value() == 73.5);
 }
 
-TEST_CASE("lab data: test kinds are inferred without a test column; true-triaxial rows are set aside") {
+TEST_CASE("lab data: test kinds are inferred without a test column, true-triaxial rows are set aside") {
   const auto d = parse_lab_csv("sigma3_MPa,sigma1_MPa,sigma2_MPa\n-3,0,-3\n0,70,0\n10,120,10\n10,130,30\n", "x");
   REQUIRE(d.points.size() == 3);
   CHECK(d.points[0].test == TestKind::tension);

@@ -34,7 +34,7 @@ TEST_CASE("mohr-coulomb: the instantaneous line is the tangent of the Hoek-Brown
   CHECK_THROWS_AS(instantaneous_mohr_coulomb(hb, tensile_strength_MPa(hb) - 0.1), gbmlab::InputError);
 }
 
-TEST_CASE("mohr-coulomb: the equivalent fit flattens with a wider range; sigma3_max relations by hand") {
+TEST_CASE("mohr-coulomb: the equivalent fit flattens with a wider range, sigma3_max relations by hand") {
   const auto hb = hoek_brown_from_gsi(74, {75, 6.6, 0});
   const auto narrow = equivalent_mohr_coulomb(hb, 5), wide = equivalent_mohr_coulomb(hb, 30);
   CHECK(narrow.phi_deg > wide.phi_deg);
