@@ -96,6 +96,7 @@ struct LoadingOptions {
   std::string loading = "adaptive";
   double platen_velocity = 0.0125, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
   std::optional<double> stop_fraction;
+  double stop_strain_share = 0.2;
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
 
@@ -126,6 +127,8 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.strain_limit = o.strain_limit;
   if (o.stop_fraction) require_range(*o.stop_fraction, 0, 0.99, "--stop-fraction");
   d.stop_fraction = o.stop_fraction;
+  require_range(o.stop_strain_share, 0, 10, "--stop-strain-share");
+  d.stop_strain_share = o.stop_strain_share;
   return d;
 }
 
@@ -139,10 +142,10 @@ std::vector<std::string> test_files(bool with_plot) {
 // What makes a test this test: a checkpoint of another one is never continued.
 std::string fingerprint(const Specimen& s, const MaterialDef& m, const LabDef& d) {
   return fmt::format("material {}; specimen {:g} x {:g} mm seed {} ({} particles); test {} sigma3 {} Pa; loading {} "
-                     "{} m/s x{}; strain limit {}; stop {}; record every {}",
+                     "{} m/s x{}; strain limit {}; stop {} past {} of the peak strain; record every {}",
                      m.file, s.def.width * 1e3, s.def.height * 1e3, s.def.seed, s.x.size(), lab_test_name(d.test), d.sigma3,
                      d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor,
-                     d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.record_every);
+                     d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.stop_strain_share, d.record_every);
 }
 
 // One test into dir; returns its summary. It writes dir/checkpoint.bin every minute and when
@@ -265,6 +268,9 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
   if (kept.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
     refuse("platen_velocity_m_s", fmt::format("{} m/s", kept.value("platen_velocity_m_s", 0.0)), fmt::format("{} m/s", o.platen_velocity));
   if (kept.value("loading", std::string("fixed")) != o.loading) refuse("loading", kept.value("loading", std::string("fixed")), o.loading);
+  // Runs before the stop rule took the strain past the peak into account carry no share: 0.
+  if (kept.value("stop_strain_share", 0.0) != o.stop_strain_share)
+    refuse("stop_strain_share", fmt::format("{}", kept.value("stop_strain_share", 0.0)), fmt::format("{}", o.stop_strain_share));
   if (kept.value("specimen_width_m", 0.0) != size.width || kept.value("specimen_height_m", 0.0) != size.height)
     refuse("specimen_width_m", fmt::format("{:g} x {:g} mm", 1e3 * kept.value("specimen_width_m", 0.0), 1e3 * kept.value("specimen_height_m", 0.0)),
            fmt::format("{:g} x {:g} mm", 1e3 * size.width, 1e3 * size.height));
@@ -410,6 +416,9 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
       ->capture_default_str();
   c->add_option("--strain-limit", o.strain_limit, "end the test at this axial strain (reported as the stop reason)")->capture_default_str();
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
+  c->add_option("--stop-strain-share", o.stop_strain_share,
+                "post-peak stop only once the axial strain is past the peak's by this share of it (a slip drop that recovers is not failure)")
+      ->capture_default_str();
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,
                 "a checkpoint (OUT/checkpoint.bin) every this many steps too, besides once a minute");
 }

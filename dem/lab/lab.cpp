@@ -125,6 +125,7 @@ void validate(const LabDef& def) {
   if (def.record_every < 1) throw_input_error("", 0, "record_every", "must be at least 1, got {}", def.record_every);
   if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
   if (def.stop_records < 1) throw_input_error("", 0, "stop_records", "must be at least 1, got {}", def.stop_records);
+  require_range(def.stop_strain_share, 0, 10, "stop_strain_share");
 }
 
 // Stage 1: platens or grips, lateral servo walls, real inertia and the automatic timestep.
@@ -424,8 +425,10 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
                     rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
     }
     st.below = st.past_peak && strength < stop_fraction * st.peak ? st.below + 1 : 0;
-    if (st.below >= def.stop_records) {
-      r.stop_reason = fmt::format("post-peak: strength below {} of the peak for {} records", stop_fraction, def.stop_records);
+    if (st.below >= def.stop_records &&
+        std::abs(rec.axial_strain) >= (1 + def.stop_strain_share) * std::abs(r.peak_strain)) {
+      r.stop_reason = fmt::format("post-peak: strength below {} of the peak for {} records and {} of the peak strain",
+                                  stop_fraction, def.stop_records, def.stop_strain_share);
       break;
     }
     if (std::abs(rec.axial_strain) >= def.strain_limit) {

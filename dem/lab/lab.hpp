@@ -55,7 +55,12 @@ struct LabDef {
   // a start-up fluctuation is not a peak), stop below stop_fraction x peak
   std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
   double post_peak_drop = 0.98;       // [-]
-  int stop_records = 5;               // ... for this many records in a row: a slip burst that recovers is not failure
+  // ... for stop_records records in a row, while the axial strain has grown past the peak's by
+  // stop_strain_share of the peak's: a slip burst that recovers is not failure, and near a peak the
+  // adaptive loading slows to where 5 records are 2 % of the peak strain (a granulated specimen at
+  // 35 MPa stopped so at a 5 MPa slip drop, 0.08 % strain, on its way to a peak of many times that)
+  int stop_records = 5;
+  double stop_strain_share = 0.2;     // [-]
   int record_every = 200;             // steps between records
   // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]

@@ -77,6 +77,7 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"fast_factor", r.def.loading == Loading::adaptive ? nlohmann::json(r.def.fast_factor) : nlohmann::json()},
           {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
+          {"stop_strain_share", r.def.stop_strain_share},
           {"interrupted", r.interrupted},
           {"steps", r.steps},
           {"dt_s", r.dt},

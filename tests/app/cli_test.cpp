@@ -196,6 +196,10 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto resized = gbmlab(resized_suite + " --force");
   CHECK(resized.code == 1);
   CHECK(resized.out.find("kept run used 4 x 10 mm, this suite 4 x 12 mm") != std::string::npos);
+  // ... nor one that stopped by another post-peak rule.
+  const auto other_stop = gbmlab(suite + " --force --stop-strain-share 0");
+  CHECK(other_stop.code == 1);
+  CHECK(other_stop.out.find("kept run used 0.2, this suite 0") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 2);
   // Every dem command prints JSON on request: here the suite's rows.

@@ -6,6 +6,10 @@
 // Moved once, on purpose: the post-peak stop now needs 5 records in a row below the stop fraction
 // (a granulated specimen at 35 MPa stopped on a slip burst at 6.9 MPa): each test runs 800 steps
 // longer; peak, E, nu and the cracks at the peak are the same bits.
+// Moved again, on purpose: the stop also needs the axial strain 20 % past the peak's (the adaptive
+// loading slows near a peak until 5 records are 2 % of the peak strain; a granulated specimen at
+// 35 MPa stopped so at a 5 MPa slip drop): the UCS test runs 8,600 steps longer, the biaxial one
+// 29,400; peak, E, nu and the cracks at the peak are again the same bits.
 #include <doctest/doctest.h>
 
 #include <cstdio>
@@ -71,14 +75,14 @@ TEST_CASE("golden: a small grain-based UCS test of the intact marble keeps its h
   std::uint64_t hash = 0;
   const auto r = lab_run("marble_intact.toml", LabTest::ucs, 0, 7, hash);
   print_golden("intact ucs", hash, &r);
-  CHECK(hash == 0xe0e50543855b7ba6ull);
+  CHECK(hash == 0x016f7098586e9bf7ull);
   CHECK(r.peak_stress == 128199281.71320553);
   CHECK(r.E == 60032019674.00248);
   CHECK(r.nu == 0.41049518480350256);
-  CHECK(r.steps == 48800);
-  CHECK(r.cracks.inter_tensile == 48);
-  CHECK(r.cracks.inter_shear == 24);
-  CHECK(r.cracks.intra_tensile == 11);
+  CHECK(r.steps == 57400);
+  CHECK(r.cracks.inter_tensile == 55);
+  CHECK(r.cracks.inter_shear == 29);
+  CHECK(r.cracks.intra_tensile == 28);
   CHECK(r.cracks.intra_shear == 0);
   CHECK(r.cracks_at_peak.total() == 52);
 }
@@ -87,14 +91,14 @@ TEST_CASE("golden: a small biaxial test of the granulated marble keeps its hash,
   std::uint64_t hash = 0;
   const auto r = lab_run("marble_granulated.toml", LabTest::biaxial, 5e6, 7, hash);
   print_golden("granulated biaxial 5 MPa", hash, &r);
-  CHECK(hash == 0xa42989ce6914535dull);
+  CHECK(hash == 0x3f55a50cd6397528ull);
   CHECK(r.peak_stress == 117268903.27226219);
   CHECK(r.E == 15200479759.121618);
   CHECK(r.nu == 0.35448172506693354);
-  CHECK(r.steps == 157234);
+  CHECK(r.steps == 186634);
   CHECK(r.cracks.inter_tensile == 0);
-  CHECK(r.cracks.inter_shear == 49);
-  CHECK(r.cracks.intra_tensile == 24);
+  CHECK(r.cracks.inter_shear == 54);
+  CHECK(r.cracks.intra_tensile == 25);
   CHECK(r.cracks.intra_shear == 0);
   CHECK(r.cracks_at_peak.total() == 53);
 }

@@ -290,6 +290,31 @@ TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a
   if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
 }
 
+TEST_CASE("lab: the post-peak stop waits until the strain is a share past the peak's, the peak is the same bits") {
+  // The stop rule decides where a test ends, never its dynamics: with or without the strain
+  // condition the test is the same up to the earlier stop, so the peak and E are the same bits.
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml");
+  SpecimenDef d;
+  d.width = 4e-3, d.height = 10e-3, d.seed = 1;
+  const auto specimen = make_specimen(m, d);
+  auto run_with_share = [&](double share) {
+    auto w = build_world(specimen, m);
+    LabDef L;
+    L.loading = Loading::fixed, L.platen_velocity = 0.025;
+    L.stop_strain_share = share;
+    return run_lab_test(w, L);
+  };
+  const auto records_only = run_with_share(0);
+  const auto with_strain = run_with_share(0.2);
+  REQUIRE(records_only.stop_reason.find("post-peak") == 0);
+  REQUIRE(with_strain.stop_reason.find("post-peak") == 0);
+  CHECK(with_strain.peak_stress == records_only.peak_stress);
+  CHECK(with_strain.E == records_only.E);
+  CHECK(std::abs(with_strain.records.back().axial_strain) >= 1.2 * std::abs(with_strain.peak_strain));
+  CHECK(std::abs(records_only.records.back().axial_strain) < 1.2 * std::abs(records_only.peak_strain));
+  CHECK(with_strain.steps > records_only.steps);
+}
+
 TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unbonded, Weibull grains have mean-1 strengths of its spread") {
   auto damaged = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.damage_fraction=0.3"});
   const auto w = build_world(small_specimen(), damaged);
