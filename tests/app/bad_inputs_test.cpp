@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "gbmlab_process.hpp"
@@ -73,4 +74,15 @@ TEST_CASE("bad inputs: every case of the catalogue gets its exit code and a mess
     CHECK(r.out.find("internal error") == std::string::npos);
     if (r.code != 0) CHECK_FALSE(fs::exists(dir / "out"));
   }
+}
+
+TEST_CASE("bad inputs: a path that is not valid UTF-8 is read and its JSON written, not an internal error (issue 14 item 2)") {
+  const auto dir = gbmlab_cli::scratch("bad_inputs/not_utf8");
+  const auto file = dir / "granulated\xff.csv";
+  fs::copy_file(GBMLAB_SOURCE_DIR "/data/lab/wombeyan_granulated.csv", file);
+  const auto r = gbmlab("hb fit '" + file.string() + "' --json", false);
+  CHECK(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);  // valid JSON: the byte is replaced, not copied
+  CHECK(j["converged"] == true);
+  CHECK(j["file"].get<std::string>().find("granulated") != std::string::npos);
 }
