@@ -6,6 +6,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace gbmlab::rockmass {
 namespace {
@@ -98,7 +99,16 @@ std::string_view test_name(TestKind kind) {
   return "triaxial";
 }
 
-LabData read_lab_csv(const std::filesystem::path& path) { return from_table(CsvTable::read(path)); }
+LabData read_lab_csv(const std::filesystem::path& path) {
+  // Reading and fitting a lab file took 25x its size (a 100 MB file of 3.4 M rows: 2.5 GB in
+  // `hb fit`); refused before the read when that is more than the machine can give.
+  std::error_code ec;
+  const auto bytes = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
+  if (const auto free = available_memory_bytes(); !ec && free && 25.0 * static_cast<double>(bytes) > static_cast<double>(*free))
+    throw_input_error(path.string(), 0, "", "a {:.3g} MB lab file would need about {:.3g} GB to read and fit; this machine has {:.3g} GB free",
+                      static_cast<double>(bytes) * 1e-6, 25e-9 * static_cast<double>(bytes), static_cast<double>(*free) * 1e-9);
+  return from_table(CsvTable::read(path));
+}
 
 LabData parse_lab_csv(std::string_view text, std::string label) {
   return from_table(CsvTable::parse(text, std::move(label)));
