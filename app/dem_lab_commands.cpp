@@ -168,6 +168,8 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
     r = run_lab_test(
         w, def,
         [&who](const LabProgress& p) {
+          if (p.stage == std::string_view("isotropic"))  // no strain, stress or end to tell yet
+            return say(fmt::format("{}isotropic step {}: walls servoed to sigma3, {:.0f} s", who, p.step, p.wall_seconds));
           say(fmt::format("{}{} step {}: axial strain {:.4g}, stress {:.4g} MPa, peak {:.4g} MPa, {:.0f} s, <= {:.0f} s left",
                           who, p.stage, p.step, p.axial_strain, to_MPa(p.axial_stress), to_MPa(p.peak_stress),
                           p.wall_seconds, p.eta_seconds));
