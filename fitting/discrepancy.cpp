@@ -5,6 +5,7 @@
 #include <future>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <mutex>
 #include <numeric>
 #include <set>
@@ -197,7 +198,36 @@ Localisation localise(std::span<const Observation> obs, std::span<const double> 
   return L;
 }
 
-ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double> e, std::size_t k) {
+namespace {
+
+// rho(r) of a loss on a normalized residual r, as Ceres applies it (0.5 rho(r^2)).
+double loss_rho(Loss loss, double k, double r) {
+  const double r2 = r * r;
+  switch (loss) {
+    case Loss::huber: return r2 <= k * k ? 0.5 * r2 : k * std::abs(r) - 0.5 * k * k;
+    case Loss::cauchy: return 0.5 * k * k * std::log1p(r2 / (k * k));
+    case Loss::squared: break;
+  }
+  return 0.5 * r2;
+}
+
+// E[r rho'(r)] for r ~ N(0, 1): minimising sum(rho(e/s) / this + log s) over s gives s = sigma
+// on normal residuals (1 for the squared loss). A Riemann sum over +-8 sd.
+double loss_consistency(Loss loss, double k) {
+  if (loss == Loss::squared) return 1;
+  const double h = 1e-3;
+  double sum = 0;
+  for (double r = -8; r <= 8; r += h) {
+    const double slope = (loss_rho(loss, k, r + 1e-6) - loss_rho(loss, k, r - 1e-6)) / 2e-6;
+    sum += r * slope * std::exp(-0.5 * r * r);
+  }
+  return sum * h / std::sqrt(2 * std::numbers::pi);
+}
+
+}  // namespace
+
+ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double> e, std::size_t k, Loss loss,
+                           double loss_scale) {
   ErrorModel m;
   std::vector<std::size_t> idx;
   std::map<std::pair<std::string, double>, int> seen;
@@ -222,12 +252,15 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
   auto unpack = [&](std::span<const double> v) {
     return std::pair{std::clamp(std::exp(v[0]), a_lo, a_hi), std::clamp(std::exp(v[1]), c_lo, c_hi)};
   };
+  const double consistency = loss_consistency(loss, loss_scale);
   auto nll = [&](std::span<const double> v) {
     const auto [a, c] = unpack(v);
     double f = 0;
     for (auto i : idx) {
       const double s2 = a * a + c * c * obs[i].value * obs[i].value;
-      f += 0.5 * e[i] * e[i] * dof_factor / s2 + 0.5 * std::log(s2);
+      f += (loss == Loss::squared ? 0.5 * e[i] * e[i] * dof_factor / s2
+                                  : loss_rho(loss, loss_scale, e[i] * std::sqrt(dof_factor / s2)) / consistency) +
+           0.5 * std::log(s2);
     }
     return f;
   };
@@ -297,7 +330,7 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
     for (int pass = 0; estimated && pass < 4 && !fit.residuals.empty(); ++pass) {
       std::vector<double> e(n), before(n);
       for (std::size_t i = 0; i < n; ++i) e[i] = fit.residuals[i] * work[i].sigma, before[i] = work[i].sigma;
-      em = fit_error_model(work, e, fit.n_free);
+      em = fit_error_model(work, e, fit.n_free, def.loss, def.loss_scale);
       fit = fit_active(cached, work, L, active, fit.values, def);
       double change = 0;
       for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(work[i].sigma / before[i] - 1));

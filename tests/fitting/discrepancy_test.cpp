@@ -129,6 +129,17 @@ TEST_CASE("discrepancy: the error model is estimated: proportional scatter as re
   obs[0].sigma = 7, obs[0].sigma_given = true;
   fit_error_model(obs, e, 0);
   CHECK(obs[0].sigma == 7.0);
+  // With a robust loss the scale is that loss's M-estimate: the same on normal scatter, and four
+  // rows 20 sd off (1 %) do not inflate it as they inflate the normal-likelihood one.
+  obs[0].sigma_given = false;
+  e = residuals(0, 0.05, obs);
+  CHECK(fit_error_model(obs, e, 0, Loss::huber, 2.0).relative == doctest::Approx(0.05).epsilon(0.1));
+  CHECK(fit_error_model(obs, e, 0, Loss::cauchy, 2.0).relative == doctest::Approx(0.05).epsilon(0.1));
+  for (int k : {50, 150, 250, 350}) e[k] = 20 * 0.05 * obs[k].value;
+  const double normal = fit_error_model(obs, e, 0).relative;
+  const double huber = fit_error_model(obs, e, 0, Loss::huber, 2.0).relative;
+  CHECK(normal > 1.4 * 0.05);
+  CHECK(huber == doctest::Approx(0.05).epsilon(0.15));
 }
 
 TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise gets no effect and a bend is named") {
