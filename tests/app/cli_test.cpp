@@ -1,6 +1,8 @@
 // The gbmlab binary end to end: exit codes, messages and JSON, as the README uses it.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cstdlib>
 #include <chrono>
 #include <iterator>
@@ -27,11 +29,11 @@ TEST_CASE("cli: hb params prints the paper's GSI-75 numbers as JSON") {
   const auto r = gbmlab("hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 75 --json");
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
-  CHECK(j["s"].get<double>() == doctest::Approx(0.0622).epsilon(0.001));
-  CHECK(j["sigma_c_MPa"].get<double>() / 74 == doctest::Approx(0.25).epsilon(0.01));
+  CHECK(j["s"].get<double>() == approx(0.0622).epsilon(0.001));
+  CHECK(j["sigma_c_MPa"].get<double>() / 74 == approx(0.25).epsilon(0.01));
   for (const char* key : {"m_b", "a", "sigma_t_MPa", "sigma_cm_MPa", "c_MPa", "phi_deg", "E_rm_GPa"})
     CHECK(j.contains(key));
-  CHECK(j["sigma3_max_MPa"].get<double>() == doctest::Approx(74 / 4.0));
+  CHECK(j["sigma3_max_MPa"].get<double>() == approx(74 / 4.0));
   const auto with_ei = nlohmann::json::parse(gbmlab("hb params --sigma-ci-MPa 74 --mi 6.6 --gsi 75 --ei-GPa 67 --json").out);
   // The spelling without the unit still works for one release (hidden), and gives the same numbers.
   CHECK(nlohmann::json::parse(gbmlab("hb params --sigma-ci 74 --mi 6.6 --gsi 75 --json").out) == j);
@@ -42,7 +44,7 @@ TEST_CASE("cli: hb params prints the paper's GSI-75 numbers as JSON") {
 TEST_CASE("cli: gsi back and hb fit") {
   const auto back = gbmlab("gsi back --sigma-ci-MPa 74 --mi 6.6 --ucs-MPa 18.5 --json");
   REQUIRE(back.code == 0);
-  CHECK(nlohmann::json::parse(back.out)["gsi"].get<double>() == doctest::Approx(75.1).epsilon(0.002));
+  CHECK(nlohmann::json::parse(back.out)["gsi"].get<double>() == approx(75.1).epsilon(0.002));
 
   const auto fit = gbmlab("hb fit " + kData + "zigong_sandstone.csv --loss huber --loss-scale-MPa 5 --json");
   REQUIRE(fit.code == 0);

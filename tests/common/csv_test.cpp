@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <string>
 
 #include "common/csv.hpp"
@@ -47,7 +49,7 @@ TEST_CASE("csv: optional numbers and numeric edge cases") {
   const auto t = CsvTable::parse("x,E\n+2,\n-0.5,1e-3\n", "in.csv");
   CHECK(t.number(t.rows()[0], 0) == 2.0);
   CHECK_FALSE(t.optional_number(t.rows()[0], 1).has_value());
-  CHECK(t.optional_number(t.rows()[1], 1).value() == doctest::Approx(1e-3));
+  CHECK(t.optional_number(t.rows()[1], 1).value() == approx(1e-3));
   CHECK(gbmlab::csv_number(0.1) == "0.1");
   CHECK(gbmlab::csv_number(std::numeric_limits<double>::quiet_NaN()).empty());
 }

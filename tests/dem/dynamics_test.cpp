@@ -1,6 +1,8 @@
 // Integration and damping (spec section 8, items 4 and energy), and instability detection.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -54,12 +56,12 @@ TEST_CASE("damping: local damping shrinks each half cycle by sqrt((1-a)/(1+a)), 
     REQUIRE(ratios.size() >= 3);
     for (double r : ratios) {
       CAPTURE(fraction);
-      CHECK(r == doctest::Approx(expected).epsilon(0.02));
+      CHECK(r == approx(expected).epsilon(0.02));
     }
   }
   const auto undamped = half_cycle_ratios(0.0, 0.05);
   REQUIRE_FALSE(undamped.empty());
-  CHECK(undamped[0] == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(undamped[0] == approx(1.0).epsilon(1e-3));
 }
 
 namespace {
@@ -122,7 +124,7 @@ TEST_CASE("energy: a bonded elastic assembly without damping conserves energy to
   // The error is the integrator's bounded O(dt^2) oscillation, not a drift or a force-law leak:
   // doubling dt quadruples it (at the default 0.8 x critical it is a few per cent).
   const double coarse = worst_energy_error(0.2);
-  CHECK(coarse / fine == doctest::Approx(4.0).epsilon(0.25));
+  CHECK(coarse / fine == approx(4.0).epsilon(0.25));
 }
 
 TEST_CASE("instability: a fixed timestep above critical is refused, naming the particle") {
@@ -182,5 +184,5 @@ TEST_CASE("density scaling: any timestep is stable, and the static equilibrium i
   };
   const double real = strain_under_load(false, 40000), scaled = strain_under_load(true, 4000);
   CHECK(real < 0);
-  CHECK(scaled == doctest::Approx(real).epsilon(1e-3));
+  CHECK(scaled == approx(real).epsilon(1e-3));
 }

@@ -2,6 +2,8 @@
 // the servo, and material files.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -55,7 +57,7 @@ TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a lo
   double area = 0;
   for (double r : p.r) area += std::numbers::pi * r * r;
   const double porosity = 1 - area / ((p.x1 - p.x0) * (p.y1 - p.y0));
-  CHECK(porosity == doctest::Approx(0.16).epsilon(0.15));  // 2D frictionless jamming sits at 0.16-0.18
+  CHECK(porosity == approx(0.16).epsilon(0.15));  // 2D frictionless jamming sits at 0.16-0.18
   CHECK(p.floaters < 0.1 * static_cast<double>(p.r.size()));
   CHECK(p.sigma_mean > 0.3 * d.sigma0);
   CHECK(p.sigma_mean < d.floater_stress_cap * d.sigma0);  // sigma0, plus what the floaters' growth adds back
@@ -74,13 +76,13 @@ TEST_CASE("grains: two sizes in equal numbers, Laguerre cells tile the box, 2 mm
     small += r < 0.75e-3;
   }
   const double n = static_cast<double>(s.grains.size());
-  CHECK(small / n == doctest::Approx(0.5).epsilon(0.3));  // binomial scatter of ~40 grains
+  CHECK(small / n == approx(0.5).epsilon(0.3));  // binomial scatter of ~40 grains
   double total = 0, large = 0;
   for (std::size_t g = 0; g < s.grains.size(); ++g) {
     total += s.grains.area(g);
     if (s.grains.radius[g] > 0.75e-3) large += s.grains.area(g);
   }
-  CHECK(total == doctest::Approx(s.def.width * s.def.height).epsilon(1e-9));
+  CHECK(total == approx(s.def.width * s.def.height).epsilon(1e-9));
   CHECK(large / total > 0.6);  // by number, the large grains hold ~80 % of the area
 }
 
@@ -100,10 +102,10 @@ TEST_CASE("overlay: inside a grain a parallel bond, across a boundary a smooth j
       ++sj;
       CHECK(s.grain[i] != s.grain[j]);
       const auto [nx, ny] = boundary_normal(s.grains, s.grain[i], s.grain[j]);
-      CHECK(joints.nx[r] * nx + joints.ny[r] * ny == doctest::Approx(1.0));
+      CHECK(joints.nx[r] * nx + joints.ny[r] * ny == approx(1.0));
       // 0.6 x inherited (Bahrani et al. Table 2, intact)
       const double A = joints.A[r], R = std::min(s.r[i], s.r[j]);
-      CHECK(joints.Kn[r] / A == doctest::Approx(0.6 * (60e9 / (2 * R) + 60e9 / (s.r[i] + s.r[j]))).epsilon(1e-12));
+      CHECK(joints.Kn[r] / A == approx(0.6 * (60e9 / (2 * R) + 60e9 / (s.r[i] + s.r[j]))).epsilon(1e-12));
     }
   }
   CHECK(pb == c.parallel_bonds);
@@ -131,8 +133,8 @@ TEST_CASE("lab: a small UCS test is deterministic for a seed and breaks mostly g
   CHECK(a.peak_stress != c.peak_stress);
   // The golden values of this test (tests/dem/golden_test.cpp pins them bit for bit): a refactor
   // that moves them by more than 1e-9 changed the physics.
-  CHECK(a.peak_stress == doctest::Approx(128.19928171320553e6).epsilon(1e-9));
-  CHECK(a.E == doctest::Approx(60.032019674e9).epsilon(1e-9));
+  CHECK(a.peak_stress == approx(128.19928171320553e6).epsilon(1e-9));
+  CHECK(a.E == approx(60.032019674e9).epsilon(1e-9));
   CHECK(c.peak_stress > 0.5 * a.peak_stress);  // another specimen, the same material
   CHECK(c.peak_stress < 2 * a.peak_stress);
   CHECK(a.cracks.inter_tensile > a.cracks.intra_tensile);
@@ -150,7 +152,7 @@ TEST_CASE("lab: the lateral servo holds sigma3 within 2 % through a biaxial test
   L.test = LabTest::biaxial;
   L.sigma3 = 5e6;
   const auto r = run_lab_test(w, L);
-  CHECK(r.sigma3_mean == doctest::Approx(5e6).epsilon(0.01));
+  CHECK(r.sigma3_mean == approx(5e6).epsilon(0.01));
   CHECK(r.sigma3_worst_error < 0.02);
   CHECK(r.peak_stress > 0);
 }
@@ -241,7 +243,7 @@ TEST_CASE("materials: with roughness every grain boundary is a rough joint with 
   CHECK(w.contacts.of<SmoothJoint>().size() == 0);
   REQUIRE(rough.size() == counts(small_specimen()).smooth_joints);
   const auto& q = rough.props[rough.prop[0]];
-  CHECK(q.tan_phi_ri0 == doctest::Approx(std::tan(75 * M_PI / 180)));  // 35 + 40 deg, the paper's 75 deg at low stress
+  CHECK(q.tan_phi_ri0 == approx(std::tan(75 * M_PI / 180)));  // 35 + 40 deg, the paper's 75 deg at low stress
   CHECK(q.sigma_T == 2e7);
   CHECK(q.sigma_b == m.joint.sigma_b);
 }
@@ -260,12 +262,12 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   const auto slow = run(Loading::fixed), adaptive = run(Loading::adaptive);
   REQUIRE(slow.peak_confirmed);
   REQUIRE(adaptive.peak_confirmed);
-  CHECK(adaptive.peak_stress == doctest::Approx(slow.peak_stress).epsilon(0.01));
-  CHECK(adaptive.E == doctest::Approx(slow.E).epsilon(0.01));
+  CHECK(adaptive.peak_stress == approx(slow.peak_stress).epsilon(0.01));
+  CHECK(adaptive.E == approx(slow.E).epsilon(0.01));
   // Crack counts at the peak follow the chaotic crack sequence: a 4 % change of a fixed rate
   // moves them by several per cent too (reports/adaptive_loading/README.md).
   CHECK(static_cast<double>(adaptive.cracks_at_peak.total()) ==
-        doctest::Approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.1));
+        approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.1));
   CHECK(adaptive.steps < slow.steps);
   // The speed did change: above the reference while the specimen stayed quasi-static, never past
   // fast_factor (8) times it.
@@ -322,7 +324,7 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
   std::size_t unbonded = 0;
   for (std::size_t r = 0; r < joints.size(); ++r) unbonded += w.contacts.bond[joints.contact[r]] == BondState::none;
   const double share = static_cast<double>(unbonded) / static_cast<double>(joints.size());
-  CHECK(share == doctest::Approx(0.3).epsilon(0.2));  // binomial scatter of a few hundred joints
+  CHECK(share == approx(0.3).epsilon(0.2));  // binomial scatter of a few hundred joints
   CHECK(build_world(small_specimen(), damaged).contacts.bond == w.contacts.bond);  // the same bonds each time (CRN)
 
   const auto weibull = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=3"});
@@ -332,9 +334,9 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
   for (double g : bonds.strength) mean += g / static_cast<double>(bonds.size());
   for (double g : bonds.strength) ss += (g - mean) * (g - mean);
   const double cov = std::sqrt(ss / static_cast<double>(bonds.size() - 1)) / mean;
-  CHECK(mean == doctest::Approx(1.0).epsilon(0.05));
+  CHECK(mean == approx(1.0).epsilon(0.05));
   // Weibull k = 3: CoV = sqrt(Gamma(1 + 2/k) / Gamma(1 + 1/k)^2 - 1) = 0.363.
-  CHECK(cov == doctest::Approx(0.363).epsilon(0.1));
+  CHECK(cov == approx(0.363).epsilon(0.1));
   CHECK_THROWS_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=0.1"}),
                   gbmlab::InputError);
 }

@@ -3,6 +3,8 @@
 // nu_2D = (kn - ks) / (3 kn + ks), kn and ks the total pair stiffnesses.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 
@@ -125,7 +127,7 @@ TEST_CASE("lattice: an imposed uniaxial strain gives the closed-form stresses an
     const auto expected = closed_form(m.kn, m.ks);
     CAPTURE(kratio);
     // eps_xx = 0: sigma_yy = E/(1 - nu^2) e and sigma_xx = nu sigma_yy (2D isotropic Hooke)
-    CHECK(ds(1, 1) / e == doctest::Approx(expected.E / (1 - expected.nu * expected.nu)).epsilon(2e-3));
+    CHECK(ds(1, 1) / e == approx(expected.E / (1 - expected.nu * expected.nu)).epsilon(2e-3));
     CHECK(std::abs(ds(0, 0) / ds(1, 1) - expected.nu) < 2e-3);
     CHECK(std::abs(ds(0, 1)) < 1e-6 * std::abs(ds(1, 1)));
     double imbalance = 0, scale = 0;
@@ -146,9 +148,9 @@ TEST_CASE("lattice: relaxed under uniaxial stress, E and nu extrapolate to the c
     const auto expected = closed_form(large.kn, large.ks);
     const double E = 2 * large.E - small.E, nu = 2 * large.nu - small.nu;
     CAPTURE(prestressed);
-    CHECK(large.E == doctest::Approx(expected.E).epsilon(0.02));  // E hardly feels the edges
-    CHECK(E == doctest::Approx(expected.E).epsilon(0.02));
-    CHECK(nu == doctest::Approx(expected.nu).epsilon(0.02));
+    CHECK(large.E == approx(expected.E).epsilon(0.02));  // E hardly feels the edges
+    CHECK(E == approx(expected.E).epsilon(0.02));
+    CHECK(nu == approx(expected.nu).epsilon(0.02));
     CHECK(std::abs(large.nu - expected.nu) < std::abs(small.nu - expected.nu));  // converging with size
   }
 }

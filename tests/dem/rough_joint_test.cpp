@@ -2,6 +2,8 @@
 // the four checks of shared/specs/rough-joint.md section 5, before any specimen uses it.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 
 #include "dem/engine/contact_models.hpp"
@@ -61,9 +63,9 @@ TEST_CASE("rough joint (a): at sigma_n << sigma_T it slides at tan(phi_r + i) an
   const auto x = slide(q, 1e3, 40000, 1e-10, true);
   REQUIRE(x.u_p > 0.5e-6);  // it did slide
   // Increments of 0.1 nm leave the load within 4e-5 of 1 kN between the shear and the let-out.
-  CHECK(x.s.Fn == doctest::Approx(1e3).epsilon(1e-4));
-  CHECK(std::abs(x.s.Fs) / x.s.Fn == doctest::Approx(kTan50).epsilon(1e-4));
-  CHECK(x.opening / x.u_p == doctest::Approx(kTan20).epsilon(1e-3));
+  CHECK(x.s.Fn == approx(1e3).epsilon(1e-4));
+  CHECK(std::abs(x.s.Fs) / x.s.Fn == approx(kTan50).epsilon(1e-4));
+  CHECK(x.opening / x.u_p == approx(kTan20).epsilon(1e-3));
 }
 
 TEST_CASE("rough joint (b): above sigma_T it slides at c_a + sigma_n tan(phi_r), without dilation") {
@@ -72,12 +74,12 @@ TEST_CASE("rough joint (b): above sigma_T it slides at c_a + sigma_n tan(phi_r),
   const auto x = slide(q, Fn, 4000, 2e-9, false);
   REQUIRE(x.u_p > 5e-6);
   // c_a = 0.1 MPa x (tan 50 - tan 30) = 61,440 Pa -> Fs = 61.44 N + 577.35 N.
-  CHECK(std::abs(x.s.Fs) == doctest::Approx(sigma_T * A * (kTan50 - kTan30) + Fn * kTan30).epsilon(1e-9));
-  CHECK(std::abs(x.s.Fs) == doctest::Approx(638.79).epsilon(1e-4));
-  CHECK(x.s.Fn == doctest::Approx(Fn).epsilon(1e-12));  // held blocks and no dilation: Fn unchanged
+  CHECK(std::abs(x.s.Fs) == approx(sigma_T * A * (kTan50 - kTan30) + Fn * kTan30).epsilon(1e-9));
+  CHECK(std::abs(x.s.Fs) == approx(638.79).epsilon(1e-4));
+  CHECK(x.s.Fn == approx(Fn).epsilon(1e-12));  // held blocks and no dilation: Fn unchanged
   // Patton's two branches meet at sigma_T (continuity of the envelope).
   const auto law = patton_slip(q, A, 0);
-  CHECK(law(sigma_T * A * (1 + 1e-12)).Fs_max == doctest::Approx(law(sigma_T * A).Fs_max).epsilon(1e-9));
+  CHECK(law(sigma_T * A * (1 + 1e-12)).Fs_max == approx(law(sigma_T * A).Fs_max).epsilon(1e-9));
 }
 
 TEST_CASE("rough joint (c): under constant normal stiffness the normal stress rises by K tan i per unit slip") {
@@ -86,9 +88,9 @@ TEST_CASE("rough joint (c): under constant normal stiffness the normal stress ri
   const double K = kJoint.Kn / kJoint.A;           // 1e12 Pa/m
   const double dsigma = (x.s.Fn - 1e3) / kJoint.A;
   REQUIRE(x.u_p > 1e-6);
-  CHECK(dsigma / x.u_p == doctest::Approx(K * kTan20).epsilon(1e-9));
+  CHECK(dsigma / x.u_p == approx(K * kTan20).epsilon(1e-9));
   // Still at tan(phi_r + i), but for the dilation of the last increment (the cap follows Fn a step later).
-  CHECK(std::abs(x.s.Fs) / x.s.Fn == doctest::Approx(kTan50).epsilon(1e-4));
+  CHECK(std::abs(x.s.Fs) / x.s.Fn == approx(kTan50).epsilon(1e-4));
 }
 
 TEST_CASE("rough joint (c), through the step: two disks, B driven along the joint, dFn = Kn tan i du_p") {
@@ -110,8 +112,8 @@ TEST_CASE("rough joint (c), through the step: two disks, B driven along the join
   const double Fn1 = w.contacts.Fn[0], up1 = t.slip[0];
   run(w, 3000);
   REQUIRE(t.slip[0] > up1);
-  CHECK((w.contacts.Fn[0] - Fn1) / (t.slip[0] - up1) == doctest::Approx(t.Kn[0] * kTan20).epsilon(1e-9));
-  CHECK(std::abs(w.contacts.Fs[0]) / w.contacts.Fn[0] == doctest::Approx(kTan50).epsilon(1e-4));
+  CHECK((w.contacts.Fn[0] - Fn1) / (t.slip[0] - up1) == approx(t.Kn[0] * kTan20).epsilon(1e-9));
+  CHECK(std::abs(w.contacts.Fs[0]) / w.contacts.Fn[0] == approx(kTan50).epsilon(1e-4));
 }
 
 TEST_CASE("rough joint (d): with wear the dilation stops after a few u_c") {
@@ -123,11 +125,22 @@ TEST_CASE("rough joint (d): with wear the dilation stops after a few u_c") {
   const double i_now = 20 * M_PI / 180 * std::exp(-x.u_p / u_c);
   const double open0 = x.opening, up0 = x.u_p;
   for (int k = 0; k < 10; ++k) shear_step(q, x, 1e-10, true, 1e3);
-  CHECK((x.opening - open0) / (x.u_p - up0) == doctest::Approx(std::tan(i_now)).epsilon(1e-3));
+  CHECK((x.opening - open0) / (x.u_p - up0) == approx(std::tan(i_now)).epsilon(1e-3));
   CHECK(std::tan(i_now) < 0.01 * kTan20);  // past 5 u_c: under 1 % of the unworn rate
-  CHECK(std::abs(x.s.Fs) / x.s.Fn == doctest::Approx(std::tan(M_PI / 6 + i_now)).epsilon(1e-6));
-  // The whole dilation is bounded: about i0 u_c for a small angle (0.349 x 1 um), not growing with slip.
-  CHECK(x.opening == doctest::Approx(0.349 * u_c).epsilon(0.05));
+  CHECK(std::abs(x.s.Fs) / x.s.Fn == approx(std::tan(M_PI / 6 + i_now)).epsilon(1e-6));
+  // The whole dilation is the integral of tan i over the plastic slip, u_c times that of tan(t)/t
+  // from i_now to i0 (0.354 u_c; i0 u_c = 0.349 u_c for a small angle), bounded as slip goes on,
+  // though the joint snaps back (its limit falls faster than the shear spring unloads, so single
+  // steps slip far more than the 1e-10 m imposed, and an opening at each step's starting angle
+  // came out 4 % high).
+  double integral = 0;
+  const int n = 100000;
+  for (int k = 0; k < n; ++k) {
+    const double t = i_now + (k + 0.5) * (20 * M_PI / 180 - i_now) / n;
+    integral += std::tan(t) / t * (20 * M_PI / 180 - i_now) / n;
+  }
+  CHECK(integral * u_c == approx(0.354 * u_c).epsilon(1e-3));
+  CHECK(x.opening == approx(integral * u_c).epsilon(1e-3));
 }
 
 TEST_CASE("rough joint: bonded, it is the smooth joint (same loads, same breaks)") {
@@ -159,7 +172,7 @@ TEST_CASE("rough joint: scenes take it with its keys and refuse mu or a bad roug
   REQUIRE(s.world.contacts.model[0] == model_id<RoughJoint>);
   const auto& t = s.world.contacts.of<RoughJoint>();
   CHECK(t.props[t.prop[0]].sigma_T == 5e7);
-  CHECK(t.props[t.prop[0]].tan_phi_ri0 == doctest::Approx(kTan50));
+  CHECK(t.props[t.prop[0]].tan_phi_ri0 == approx(kTan50));
   auto error_of = [&](const std::string& contact) {
     try {
       scene(contact);

@@ -1,6 +1,8 @@
 // The JSON scene format: strict validation naming fields, and the output files of a run.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -60,9 +62,9 @@ TEST_CASE("scene: inherited smooth-joint stiffness follows k_bar = factor (k_n/A
   // Two 1 mm disks, t = 1 m: A = 2 mm^2 per m, k_n = t E_c = 60 GN/m, k_pb = 60 GPa / 2 mm = 30 PPa/m,
   // so k_bar = 0.6 (30 + 30) PPa/m = 36 PPa/m and K_n = 72 GN/m; shear: 0.6 (12 + 12) x 2 mm = 28.8 GN/m.
   const auto& joints = s.world.contacts.of<SmoothJoint>();
-  CHECK(joints.Kn[0] == doctest::Approx(7.2e10).epsilon(1e-12));
-  CHECK(joints.Ks[0] == doctest::Approx(2.88e10).epsilon(1e-12));
-  CHECK(joints.props[joints.prop[0]].mu == doctest::Approx(0.70020753820970977));  // mu defaults to tan(35 deg)
+  CHECK(joints.Kn[0] == approx(7.2e10).epsilon(1e-12));
+  CHECK(joints.Ks[0] == approx(2.88e10).epsilon(1e-12));
+  CHECK(joints.props[joints.prop[0]].mu == approx(0.70020753820970977));  // mu defaults to tan(35 deg)
 }
 
 TEST_CASE("scene: a run writes the four outputs with their columns, and refuses to overwrite them") {
@@ -76,7 +78,7 @@ TEST_CASE("scene: a run writes the four outputs with their columns, and refuses 
   REQUIRE(events.rows().size() == 1);
   CHECK(events.text(events.rows()[0], events.column("mode")) == "tension");
   CHECK(events.text(events.rows()[0], events.column("model")) == "parallel_bond");
-  CHECK(-events.number(events.rows()[0], events.column("Fn_N")) == doctest::Approx(150e6 * 2 * 0.2e-3).epsilon(1e-3));
+  CHECK(-events.number(events.rows()[0], events.column("Fn_N")) == approx(150e6 * 2 * 0.2e-3).epsilon(1e-3));
   const auto particles = CsvTable::read(dir / "particles.csv");
   for (const char* col : {"id", "x_m", "y_m", "vx_m_s", "vy_m_s", "omega_rad_s", "fx_N", "fy_N", "moment_Nm"})
     CHECK(particles.find_column(col).has_value());

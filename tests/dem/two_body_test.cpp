@@ -2,6 +2,8 @@
 // integration and break events, against closed forms.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 
 #include "fixtures.hpp"
@@ -51,13 +53,13 @@ TEST_CASE("two disks: static compression gives F = kn overlap under both stiffne
     const double overlap = -(w.particles.x[1] - w.particles.x[0] - RA - RB);
     const double kn = rule == StiffnessConvention::pfc4 ? E : 2 * RA * E / (RA + RB);
     REQUIRE(w.contacts.size() == 1);
-    CHECK(w.contacts.of<Linear>().kn[w.contacts.row[0]] == doctest::Approx(kn));
-    CHECK(w.contacts.Fn[0] == doctest::Approx(kn * overlap).epsilon(1e-12));
-    CHECK(w.particles.fx[0] == doctest::Approx(-kn * overlap));  // A is pushed away from B
+    CHECK(w.contacts.of<Linear>().kn[w.contacts.row[0]] == approx(kn));
+    CHECK(w.contacts.Fn[0] == approx(kn * overlap).epsilon(1e-12));
+    CHECK(w.particles.fx[0] == approx(-kn * overlap));  // A is pushed away from B
     // Slide B sideways: the shear force grows elastically, then stays at mu Fn.
     prescribe_velocity(w, 1, 0, 1e-3);
     run(w, 4000);
-    CHECK(std::abs(w.contacts.Fs[0]) == doctest::Approx(0.3 * w.contacts.Fn[0]).epsilon(1e-9));
+    CHECK(std::abs(w.contacts.Fs[0]) == approx(0.3 * w.contacts.Fn[0]).epsilon(1e-9));
     CHECK(w.contacts.Fs[0] < 0);  // opposes B's motion along +t
   }
 }
@@ -73,7 +75,7 @@ TEST_CASE("parallel bond: pulled apart, it breaks at sigma_c A and reports a ten
   CHECK(e.model == model_id<ParallelBond>);
   const double A = 2 * 1e-3 * 1.0;
   const double per_step = w.contacts.of<ParallelBond>().kn_bar[0] * A * 1e-2 * w.dt;
-  CHECK(-e.Fn == doctest::Approx(150e6 * A).epsilon(per_step / (150e6 * A) + 1e-9));
+  CHECK(-e.Fn == approx(150e6 * A).epsilon(per_step / (150e6 * A) + 1e-9));
   CHECK(w.contacts.bond[0] == BondState::broken_tension);
 }
 
@@ -88,7 +90,7 @@ TEST_CASE("parallel bond: pure bending (opposite spins, equal disks) breaks at |
   const auto& e = w.events[0];
   CHECK(e.mode == BreakMode::tension);
   const double R = 1e-3, I = 2.0 / 3.0 * R * R * R;
-  CHECK(std::abs(e.M) * R / I == doctest::Approx(150e6).epsilon(2e-3));
+  CHECK(std::abs(e.M) * R / I == approx(150e6).epsilon(2e-3));
   CHECK(std::abs(e.Fs) < 1e-9 * std::abs(e.M) / R);  // no shear at the contact point
 }
 
@@ -105,7 +107,7 @@ TEST_CASE("parallel bond: sheared under compression it breaks at c + (Fn/A) tan(
   REQUIRE(w.events.size() == 1);
   const auto& e = w.events[0];
   CHECK(e.mode == BreakMode::shear);
-  CHECK(std::abs(e.Fs) / A == doctest::Approx(300e6 + e.Fn / A * std::tan(40 * M_PI / 180)).epsilon(2e-3));
+  CHECK(std::abs(e.Fs) / A == approx(300e6 + e.Fn / A * std::tan(40 * M_PI / 180)).epsilon(2e-3));
   CHECK(w.contacts.bond[0] == BondState::broken_shear);
 }
 
@@ -136,7 +138,7 @@ TEST_CASE("smooth joint: sliding along the joint plane makes no normal force, un
   drive(w, -1e-3, 0, 1e-7);  // along t_j = (-1, 0)
   const double slid = x_start - w.particles.x[1];
   CHECK(w.contacts.Fn[0] == 0.0);
-  CHECK(w.contacts.Fs[0] == doctest::Approx(-w.contacts.of<SmoothJoint>().Ks[0] * slid).epsilon(1e-9));
+  CHECK(w.contacts.Fs[0] == approx(-w.contacts.of<SmoothJoint>().Ks[0] * slid).epsilon(1e-9));
   // Same motion with a linear contact: moving B along -x shortens the centre line, so it pushes.
   auto lin = two_disks(1e-3, 1e-3);
   lin.particles.x[1] = x_start, lin.particles.y[1] = w.particles.y[1];
@@ -144,8 +146,9 @@ TEST_CASE("smooth joint: sliding along the joint plane makes no normal force, un
   fix_particle(lin, 0);
   drive(lin, -1e-3, 0, 1e-7);
   const double overlap = 2e-3 - std::hypot(lin.particles.x[1], lin.particles.y[1]);
-  CHECK(overlap == doctest::Approx(slid * std::sin(M_PI / 6)).epsilon(1e-3));
-  CHECK(lin.contacts.Fn[0] == doctest::Approx(1e9 * overlap).epsilon(1e-12));
+  const double slid_lin = x_start - lin.particles.x[1];  // its own: another timestep, another whole number of steps
+  CHECK(overlap == approx(slid_lin * std::sin(M_PI / 6)).epsilon(1e-3));
+  CHECK(lin.contacts.Fn[0] == approx(1e9 * overlap).epsilon(1e-12));
 }
 
 TEST_CASE("smooth joint: with dilation the normal force rises by Kn tan(psi) per unit plastic slip") {
@@ -154,7 +157,7 @@ TEST_CASE("smooth joint: with dilation the normal force rises by Kn tan(psi) per
   const double y_start = w.particles.y[1];
   drive(w, 0, -1e-3, 1e-7);  // close the joint along -n_j
   const double Fn0 = w.contacts.Fn[0];
-  CHECK(Fn0 == doctest::Approx(w.contacts.of<SmoothJoint>().Kn[0] * (y_start - w.particles.y[1])).epsilon(1e-9));
+  CHECK(Fn0 == approx(w.contacts.of<SmoothJoint>().Kn[0] * (y_start - w.particles.y[1])).epsilon(1e-9));
   prescribe_velocity(w, 1, -1e-3, 0);
   run(w, 2000);  // past the elastic range: sliding
   const double Fn1 = w.contacts.Fn[0], x1 = w.particles.x[1];
@@ -162,8 +165,8 @@ TEST_CASE("smooth joint: with dilation the normal force rises by Kn tan(psi) per
   const double rate = (w.contacts.Fn[0] - Fn1) / (x1 - w.particles.x[1]);
   // dFn = Kn tan(psi) du_p while the growing cap mu Fn stores du_e = mu dFn / Ks elastically.
   const double Kn = w.contacts.of<SmoothJoint>().Kn[0], Ks = w.contacts.of<SmoothJoint>().Ks[0], t = std::tan(psi * M_PI / 180);
-  CHECK(rate == doctest::Approx(Kn * t / (1 + 0.5 * Kn * t / Ks)).epsilon(1e-6));
-  CHECK(std::abs(w.contacts.Fs[0]) == doctest::Approx(0.5 * w.contacts.Fn[0]).epsilon(1e-3));
+  CHECK(rate == approx(Kn * t / (1 + 0.5 * Kn * t / Ks)).epsilon(1e-6));
+  CHECK(std::abs(w.contacts.Fs[0]) == approx(0.5 * w.contacts.Fn[0]).epsilon(1e-3));
 }
 
 TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear at (C_b + sigma tan phi_b) A") {
@@ -173,7 +176,7 @@ TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear 
   CHECK(w.events[0].mode == BreakMode::tension);
   CHECK(w.events[0].model == model_id<SmoothJoint>);
   const double A = w.contacts.of<SmoothJoint>().A[0];
-  CHECK(-w.events[0].Fn / A == doctest::Approx(5e6).epsilon(0.01));
+  CHECK(-w.events[0].Fn / A == approx(5e6).epsilon(0.01));
 
   auto s = inclined_pair(0, true);
   drive(s, 0, -1e-2, 2e-8);  // compress a little
@@ -182,5 +185,5 @@ TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear 
   for (int k = 0; k < 400000 && s.events.empty(); ++k) step(s);
   REQUIRE(s.events.size() == 1);
   CHECK(s.events[0].mode == BreakMode::shear);
-  CHECK(std::abs(s.events[0].Fs) / A == doctest::Approx(50e6 + sigma * std::tan(35 * M_PI / 180)).epsilon(0.01));
+  CHECK(std::abs(s.events[0].Fs) / A == approx(50e6 + sigma * std::tan(35 * M_PI / 180)).epsilon(0.01));
 }

@@ -3,6 +3,8 @@
 // on coarse specimens that must name its effect.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -74,7 +76,7 @@ TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error
   const auto obs = dem_observations(lab, 3, &skipped);
   REQUIRE(obs.size() == 5);  // tension, ucs and 3 of the 5 levels: first, middle, last
   CHECK(obs[0].group == "tension");
-  CHECK(obs[0].value == doctest::Approx(0.5));
+  CHECK(obs[0].value == approx(0.5));
   CHECK(response_name(obs[0]) == "sigma_t_MPa");
   CHECK(response_name(obs[1]) == "UCS_MPa");
   CHECK(obs[2].x == 1);
@@ -107,8 +109,8 @@ TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its abse
   const auto& h = find(c, "grain_heterogeneity").parameters.front();
   const auto a = h.key.assignments(0.3).front();
   const double m = std::stod(a.substr(a.find('=') + 1));
-  CHECK(std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1) == doctest::Approx(0.3).epsilon(1e-6));
-  CHECK(m == doctest::Approx(3.714).epsilon(1e-3));
+  CHECK(std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1) == approx(0.3).epsilon(1e-6));
+  CHECK(m == approx(3.714).epsilon(1e-3));
   CHECK(h.key.assignments(0).front() == "parallel_bond.weibull_modulus=0");
   // Grain size: two fractions summing to 1; a key that changes the specimen.
   const auto& g = find(c, "grain_size").parameters.front();

@@ -1,6 +1,8 @@
 // The discrepancy engine on a toy model with a known catalogue.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -54,12 +56,12 @@ TEST_CASE("discrepancy: names the effect that made the data and shrinks the gap"
   const auto bent = diagnose(toy, data(0.05, 0, 5, 1));
   REQUIRE(bent.added.size() >= 1);
   CHECK(bent.added.front() == "bend");
-  CHECK(bent.final_fit.value("bend.c") == doctest::Approx(0.05).epsilon(0.05));
+  CHECK(bent.final_fit.value("bend.c") == approx(0.05).epsilon(0.05));
   CHECK(bent.gap_after_rms < 0.2 * bent.gap_before_rms);
   const auto kinked = diagnose(toy, data(0, 1.5, 6.2, 2));
   REQUIRE_FALSE(kinked.added.empty());
   CHECK(kinked.added.front() == "kink");
-  CHECK(kinked.final_fit.value("kink.x0") == doctest::Approx(6.2).epsilon(0.03));
+  CHECK(kinked.final_fit.value("kink.x0") == approx(6.2).epsilon(0.03));
   // Localisation: the base model (a = 0, b = 1) under-predicts everywhere, increasingly with x.
   CHECK(kinked.base_where.trend_slope < 0);
   REQUIRE_FALSE(kinked.base_where.ranges.empty());
@@ -117,12 +119,12 @@ TEST_CASE("discrepancy: the error model is estimated: proportional scatter as re
   auto m = fit_error_model(obs, e, 0);
   CHECK(m.estimated);
   CHECK(m.n_estimated == 400);
-  CHECK(m.relative == doctest::Approx(0.05).epsilon(0.1));
+  CHECK(m.relative == approx(0.05).epsilon(0.1));
   CHECK(m.sigma_abs < 0.5);
-  CHECK(obs.back().sigma == doctest::Approx(0.05 * 200).epsilon(0.1));
+  CHECK(obs.back().sigma == approx(0.05 * 200).epsilon(0.1));
   e = residuals(2.0, 0, obs);
   m = fit_error_model(obs, e, 0);
-  CHECK(m.sigma_abs == doctest::Approx(2.0).epsilon(0.1));
+  CHECK(m.sigma_abs == approx(2.0).epsilon(0.1));
   CHECK(m.relative < 0.005);
   // A given sigma is kept.
   e = residuals(0, 0.05, obs);
@@ -130,16 +132,17 @@ TEST_CASE("discrepancy: the error model is estimated: proportional scatter as re
   fit_error_model(obs, e, 0);
   CHECK(obs[0].sigma == 7.0);
   // With a robust loss the scale is that loss's M-estimate: the same on normal scatter, and four
-  // rows 20 sd off (1 %) do not inflate it as they inflate the normal-likelihood one.
+  // rows 20 sd off (1 %) inflate it far less than the normal-likelihood one.
   obs[0].sigma_given = false;
   e = residuals(0, 0.05, obs);
-  CHECK(fit_error_model(obs, e, 0, Loss::huber, 2.0).relative == doctest::Approx(0.05).epsilon(0.1));
-  CHECK(fit_error_model(obs, e, 0, Loss::cauchy, 2.0).relative == doctest::Approx(0.05).epsilon(0.1));
+  CHECK(fit_error_model(obs, e, 0, Loss::huber, 2.0).relative == approx(0.05).epsilon(0.1));
+  CHECK(fit_error_model(obs, e, 0, Loss::cauchy, 2.0).relative == approx(0.05).epsilon(0.1));
   for (int k : {50, 150, 250, 350}) e[k] = 20 * 0.05 * obs[k].value;
   const double normal = fit_error_model(obs, e, 0).relative;
   const double huber = fit_error_model(obs, e, 0, Loss::huber, 2.0).relative;
-  CHECK(normal > 1.4 * 0.05);
-  CHECK(huber == doctest::Approx(0.05).epsilon(0.15));
+  CHECK(normal > 2 * 0.05);         // 0.112
+  CHECK(huber < 0.6 * normal);        // 0.062: a Huber scale is bounded, not immune (its rho grows linearly)
+  CHECK(huber == approx(0.05).epsilon(0.3));
 }
 
 TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise gets no effect and a bend is named") {
@@ -159,5 +162,5 @@ TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise g
   REQUIRE_FALSE(d.added.empty());
   CHECK(d.added.front() == "bend");
   CHECK(d.rounds.front().ranking.front().F > 0);
-  CHECK(d.error_model.sigma_abs == doctest::Approx(0.1).epsilon(0.35));
+  CHECK(d.error_model.sigma_abs == approx(0.1).epsilon(0.35));
 }

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -83,8 +85,8 @@ TEST_CASE("least squares: standard errors match the closed form for a straight l
   double sxx = 0;
   for (double x : line.x) sxx += (x - mx) * (x - mx);
   const double s2 = fit.rss / static_cast<double>(fit.n - 2);
-  CHECK(fit.error("slope") == doctest::Approx(std::sqrt(s2 / sxx)).epsilon(1e-5));
-  CHECK(fit.rms == doctest::Approx(std::sqrt(fit.rss / static_cast<double>(fit.n))));
+  CHECK(fit.error("slope") == approx(std::sqrt(s2 / sxx)).epsilon(1e-5));
+  CHECK(fit.rms == approx(std::sqrt(fit.rss / static_cast<double>(fit.n))));
 }
 
 TEST_CASE("least squares: a robust loss resists outliers that pull plain least squares away") {
@@ -112,7 +114,7 @@ TEST_CASE("least squares: bounds hold, fixed parameters stay and carry no standa
   p.parameters[1].upper = 0.2;
   const auto bounded = least_squares(p);
   CHECK(bounded.value("b") <= 0.2);
-  CHECK(bounded.value("b") == doctest::Approx(0.2).epsilon(1e-6));
+  CHECK(bounded.value("b") == approx(0.2).epsilon(1e-6));
 
   auto q = exponential_problem(d);
   q.parameters[1] = {"b", 0.3, -10, 10, true};
@@ -120,7 +122,7 @@ TEST_CASE("least squares: bounds hold, fixed parameters stay and carry no standa
   REQUIRE(fixed.converged);
   CHECK(fixed.value("b") == 0.3);
   CHECK(std::isnan(fixed.error("b")));
-  CHECK(fixed.value("a") == doctest::Approx(2.0).epsilon(0.01));
+  CHECK(fixed.value("a") == approx(2.0).epsilon(0.01));
   CHECK(fixed.n_free == 1);
 }
 
@@ -154,7 +156,7 @@ TEST_CASE("least squares: the delta method matches the linear closed form") {
   REQUIRE(fit.covariance_ok);
   const double expected = std::sqrt(4 * fit.covariance[0] + 12 * fit.covariance[1] + 9 * fit.covariance[3]);
   CHECK(propagated_std_err(fit, [](std::span<const double> v) { return 2 * v[0] + 3 * v[1]; }) ==
-        doctest::Approx(expected).epsilon(1e-6));
+        approx(expected).epsilon(1e-6));
   CHECK(parse_loss("huber") == Loss::huber);
   CHECK_FALSE(parse_loss("l1").has_value());
 }

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -11,9 +13,9 @@ using namespace gbmlab::fitting;
 TEST_CASE("roots: Brent finds bracketed roots to the requested tolerance") {
   const auto r = find_root([](double x) { return x * x - 2; }, 0, 3);
   REQUIRE(r.converged);
-  CHECK(r.x == doctest::Approx(std::sqrt(2.0)).epsilon(1e-12));
+  CHECK(r.x == approx(std::sqrt(2.0)).epsilon(1e-12));
   const auto c = find_root([](double x) { return std::cos(x); }, 1, 2);
-  CHECK(c.x == doctest::Approx(std::numbers::pi / 2).epsilon(1e-12));
+  CHECK(c.x == approx(std::numbers::pi / 2).epsilon(1e-12));
 }
 
 TEST_CASE("roots: a bracket without a sign change is reported, not guessed") {
@@ -27,8 +29,8 @@ TEST_CASE("roots: a bracket without a sign change is reported, not guessed") {
 TEST_CASE("minimize: scalar Brent after a scan, and the simplex on Rosenbrock") {
   const auto m = minimize_scalar([](double x) { return (x - 1.234) * (x - 1.234) + 2; }, -5, 5);
   REQUIRE(m.converged);
-  CHECK(m.x[0] == doctest::Approx(1.234).epsilon(1e-6));
-  CHECK(m.f == doctest::Approx(2.0));
+  CHECK(m.x[0] == approx(1.234).epsilon(1e-6));
+  CHECK(m.f == approx(2.0));
   const auto edge = minimize_scalar([](double x) { return x; }, 0, 1);
   CHECK(edge.x[0] == 0.0);
 
@@ -36,6 +38,6 @@ TEST_CASE("minimize: scalar Brent after a scan, and the simplex on Rosenbrock") 
       [](std::span<const double> v) { return std::pow(1 - v[0], 2) + 100 * std::pow(v[1] - v[0] * v[0], 2); },
       {-1.2, 1.0}, {0.5, 0.5}, 1e-10, 20000);
   REQUIRE(r.converged);
-  CHECK(r.x[0] == doctest::Approx(1.0).epsilon(1e-4));
-  CHECK(r.x[1] == doctest::Approx(1.0).epsilon(1e-4));
+  CHECK(r.x[0] == approx(1.0).epsilon(1e-4));
+  CHECK(r.x[1] == approx(1.0).epsilon(1e-4));
 }

@@ -1,6 +1,8 @@
 // Space-filling designs and the Gaussian-process surrogate, against what they must do.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 
 #include "fitting/design.hpp"
@@ -21,9 +23,9 @@ TEST_CASE("design: Sobol points fill the cube evenly, bounds map both ways, log 
     CHECK(low == 32);  // a (0, m, s)-net: every half of every axis holds exactly half the points
   }
   const DesignBound lin{2, 6, false}, lg{1e6, 1e8, true};
-  CHECK(to_value(lin, 0.25) == doctest::Approx(3));
-  CHECK(to_value(lg, 0.5) == doctest::Approx(1e7));
-  CHECK(to_unit(lg, to_value(lg, 0.3)) == doctest::Approx(0.3));
+  CHECK(to_value(lin, 0.25) == approx(3));
+  CHECK(to_value(lg, 0.5) == approx(1e7));
+  CHECK(to_unit(lg, to_value(lg, 0.3)) == approx(0.3));
 }
 
 TEST_CASE("surrogate: a Gaussian process reproduces a smooth response and knows where it is unsure") {
@@ -70,7 +72,7 @@ TEST_CASE("surrogate: the closed-form leave-one-out residuals equal refitting wi
       kv(a) = k(xs[i], xs[rest[a]]);
     }
     const double pred = (gp.mean + kv.dot(K.ldlt().solve(r))) * gp.scale;
-    CHECK(loo[i] == doctest::Approx(pred - ys[i]).epsilon(1e-6));
+    CHECK(loo[i] == approx(pred - ys[i]).epsilon(1e-6));
   }
 }
 

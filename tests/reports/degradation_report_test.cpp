@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <filesystem>
 #include <set>
 
@@ -33,7 +35,7 @@ TEST_CASE("report: JSON holds null where a reading does not exist, and the paper
   const auto j = reports::to_json(marble());
   CHECK(j["usable"] == true);
   CHECK(j["points"][0]["s_a_mb_held"].is_null());
-  CHECK(j["gsi_eq"]["gsi"].get<double>() == doctest::Approx(76.5).epsilon(0.01));
+  CHECK(j["gsi_eq"]["gsi"].get<double>() == approx(76.5).epsilon(0.01));
   CHECK(j["paper"]["s_a"] == 0.717);
   CHECK(j.dump().find("NaN") == std::string::npos);
   CHECK(j["patton"]["phi_r_deg"].get<double>() > 0);

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "reports/dem_table3.hpp"
@@ -31,13 +33,13 @@ TEST_CASE("table 3: the shipped published table holds the paper's GBM column") {
 TEST_CASE("table 3: mean, sample spread, ratio and the aim per property") {
   const auto rows = reports::table3_rows(paper(), {intact_seeds()});
   REQUIRE(rows.size() == 4);
-  CHECK(rows[0].mean == doctest::Approx(70.0));
-  CHECK(rows[0].sd == doctest::Approx(10.0));  // sample sd of 60, 70, 80
-  CHECK(rows[0].ratio == doctest::Approx(70.0 / 68.4));
+  CHECK(rows[0].mean == approx(70.0));
+  CHECK(rows[0].sd == approx(10.0));  // sample sd of 60, 70, 80
+  CHECK(rows[0].ratio == approx(70.0 / 68.4));
   CHECK(rows[0].within_aim);
-  CHECK(rows[2].mean == doctest::Approx(3.5));
+  CHECK(rows[2].mean == approx(3.5));
   // sigma_t/UCS is the mean of the per-seed ratios and carries no aim.
-  CHECK(rows[3].mean == doctest::Approx((3.0 / 60 + 3.5 / 70 + 4.0 / 80) / 3));
+  CHECK(rows[3].mean == approx((3.0 / 60 + 3.5 / 70 + 4.0 / 80) / 3));
   CHECK(rows[3].aim == 0);
   auto weak = intact_seeds();
   weak.E_GPa = {40, 40, 40};  // 0.58 of the paper's 64 GPa: outside +-20 %

@@ -1,6 +1,8 @@
 // The discrepancy workflow on the Hoek-Brown/GSI model: the shipped marble and hidden effects.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 
 #include "common/error.hpp"
@@ -15,12 +17,12 @@ TEST_CASE("diagnose: the granulated marble needs interlock, and the confined gap
   CHECK(std::find(added.begin(), added.end(), "interlock") != added.end());
   CHECK(r.confined_n >= 5);
   CHECK(r.confined_gap_after_MPa < 0.3 * r.confined_gap_before_MPa);
-  CHECK(r.gsi_eq == doctest::Approx(76.5).epsilon(0.01));
+  CHECK(r.gsi_eq == approx(76.5).epsilon(0.01));
 }
 
 TEST_CASE("diagnose: uniaxial tensile strength of an envelope") {
   const auto hb = intact_rock(74, 6.6);  // closed form for a = 0.5, s = 1: sigma_ci (m - sqrt(m^2 + 4)) / 2
-  CHECK(uniaxial_tensile_strength_MPa(hb) == doctest::Approx(74 * (6.6 - std::sqrt(6.6 * 6.6 + 4)) / 2).epsilon(1e-9));
+  CHECK(uniaxial_tensile_strength_MPa(hb) == approx(74 * (6.6 - std::sqrt(6.6 * 6.6 + 4)) / 2).epsilon(1e-9));
 }
 
 TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of trials, none reports none") {

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -32,8 +34,8 @@ TEST_CASE("envelope fits: the intact fit recovers sigma_ci and m_i, tension rows
   pts.push_back({TestKind::tension, 74 * (6.6 - std::sqrt(6.6 * 6.6 + 4)) / 2, 0});
   const auto fit = fit_intact(pts);
   REQUIRE(fit.converged);
-  CHECK(fit.value("sigma_ci_MPa") == doctest::Approx(74).epsilon(1e-7));
-  CHECK(fit.value("m_i") == doctest::Approx(6.6).epsilon(1e-7));
+  CHECK(fit.value("sigma_ci_MPa") == approx(74).epsilon(1e-7));
+  CHECK(fit.value("m_i") == approx(6.6).epsilon(1e-7));
   CHECK(fit.rms < 1e-6);
 }
 
@@ -69,24 +71,24 @@ TEST_CASE("envelope fits: GSI, m_b-s, s and Mohr-Coulomb fits recover what gener
   const auto pts = on_envelope(hb, kSigma3);
   const auto gsi = fit_gsi(pts, 80, def);
   REQUIRE(gsi.converged);
-  CHECK(gsi.value("gsi") == doctest::Approx(62).epsilon(1e-7));
+  CHECK(gsi.value("gsi") == approx(62).epsilon(1e-7));
 
   const auto mbs = fit_m_b_s(pts, 80, hb.a);
   REQUIRE(mbs.converged);
-  CHECK(mbs.value("m_b") == doctest::Approx(hb.m_b).epsilon(1e-6));
-  CHECK(mbs.value("s") == doctest::Approx(hb.s).epsilon(1e-5));
+  CHECK(mbs.value("m_b") == approx(hb.m_b).epsilon(1e-6));
+  CHECK(mbs.value("s") == approx(hb.s).epsilon(1e-5));
 
   const auto s = fit_s(pts, HoekBrown{80, hb.m_b, 0.5, hb.a});
   REQUIRE(s.converged);
-  CHECK(s.value("s") == doctest::Approx(hb.s).epsilon(1e-6));
+  CHECK(s.value("s") == approx(hb.s).epsilon(1e-6));
 
   const MohrCoulomb mc{4, 38};
   std::vector<TriaxialPoint> line;
   for (double s3 : kSigma3) line.push_back({TestKind::triaxial, s3, sigma1_MPa(mc, s3)});
   const auto mcfit = fit_mohr_coulomb(line);
   REQUIRE(mcfit.converged);
-  CHECK(mcfit.value("c_MPa") == doctest::Approx(4).epsilon(1e-7));
-  CHECK(mcfit.value("phi_deg") == doctest::Approx(38).epsilon(1e-7));
+  CHECK(mcfit.value("c_MPa") == approx(4).epsilon(1e-7));
+  CHECK(mcfit.value("phi_deg") == approx(38).epsilon(1e-7));
 }
 
 TEST_CASE("envelope fits: a bilinear envelope with its break between data points is recovered") {
@@ -95,10 +97,10 @@ TEST_CASE("envelope fits: a bilinear envelope with its break between data points
   for (double s3 : {0.0, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0, 16.0, 20.0}) pts.push_back({TestKind::triaxial, s3, sigma1_MPa(truth, s3)});
   const auto fit = fit_piecewise_mohr_coulomb(pts, 2);
   REQUIRE(fit.fit.converged);
-  CHECK(fit.envelope.ucs_MPa == doctest::Approx(10).epsilon(1e-6));
-  CHECK(fit.envelope.phi_deg[0] == doctest::Approx(60).epsilon(1e-6));
-  CHECK(fit.envelope.phi_deg[1] == doctest::Approx(30).epsilon(1e-6));
-  CHECK(fit.envelope.breaks_sigma3_MPa[0] == doctest::Approx(4.3).epsilon(1e-6));
+  CHECK(fit.envelope.ucs_MPa == approx(10).epsilon(1e-6));
+  CHECK(fit.envelope.phi_deg[0] == approx(60).epsilon(1e-6));
+  CHECK(fit.envelope.phi_deg[1] == approx(30).epsilon(1e-6));
+  CHECK(fit.envelope.breaks_sigma3_MPa[0] == approx(4.3).epsilon(1e-6));
 }
 
 TEST_CASE("envelope fits: noisy bilinear data, the breakpoint within its standard error (seeded)") {
@@ -125,11 +127,11 @@ TEST_CASE("envelope fits: the paper's three friction ranges come back from the g
     if (p.sigma3_MPa >= 0) pts.push_back(p);
   const auto fit = fit_piecewise_mohr_coulomb(pts, 3);
   REQUIRE(fit.fit.converged);
-  CHECK(fit.envelope.phi_deg[0] == doctest::Approx(65).epsilon(0.005));
-  CHECK(fit.envelope.phi_deg[1] == doctest::Approx(40).epsilon(0.005));
-  CHECK(fit.envelope.phi_deg[2] == doctest::Approx(20).epsilon(0.01));
-  CHECK(fit.envelope.breaks_sigma3_MPa[0] == doctest::Approx(2).epsilon(0.01));
-  CHECK(fit.envelope.breaks_sigma3_MPa[1] == doctest::Approx(15).epsilon(0.01));
+  CHECK(fit.envelope.phi_deg[0] == approx(65).epsilon(0.005));
+  CHECK(fit.envelope.phi_deg[1] == approx(40).epsilon(0.005));
+  CHECK(fit.envelope.phi_deg[2] == approx(20).epsilon(0.01));
+  CHECK(fit.envelope.breaks_sigma3_MPa[0] == approx(2).epsilon(0.01));
+  CHECK(fit.envelope.breaks_sigma3_MPa[1] == approx(15).epsilon(0.01));
 }
 
 TEST_CASE("envelope fits: too few points is bad input, non-convergence is reported") {

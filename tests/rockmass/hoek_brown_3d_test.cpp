@@ -1,6 +1,8 @@
 // The 3D criterion (Zhang & Zhu 2007) and true-triaxial lab data.
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -14,11 +16,11 @@ using namespace gbmlab::rockmass;
 TEST_CASE("Zhang-Zhu: Hoek-Brown itself under conventional triaxial stress, stronger with sigma2") {
   for (const auto& hb : {intact_rock(100, 10), HoekBrown{80, 2.0, 0.05, 0.52}})
     for (double s3 : {0.0, 5.0, 20.0, 60.0})
-      CHECK(sigma1_zhang_zhu_MPa(hb, s3, s3) == doctest::Approx(sigma1_MPa(hb, s3)).epsilon(1e-9));
+      CHECK(sigma1_zhang_zhu_MPa(hb, s3, s3) == approx(sigma1_MPa(hb, s3)).epsilon(1e-9));
   // By hand, sigma_ci 100, m 10, s 1, a 0.5, sigma3 0, sigma2 50: sigma1 = 155.909 MPa, where
   // 3 tau_oct/sqrt 2 = 137.885: 137.885^2/100 + 5 x 137.885 - 5 x 155.909 = 190.12 + 689.42 - 779.55 = 100.
   const auto hb = intact_rock(100, 10);
-  CHECK(sigma1_zhang_zhu_MPa(hb, 50, 0) == doctest::Approx(155.909).epsilon(1e-5));
+  CHECK(sigma1_zhang_zhu_MPa(hb, 50, 0) == approx(155.909).epsilon(1e-5));
   CHECK(zhang_zhu_excess_MPa(hb, 155.90911677504312, 50, 0) == doctest::Approx(0).scale(100));
   CHECK(sigma1_zhang_zhu_MPa(hb, 50, 0) > sigma1_zhang_zhu_MPa(hb, 25, 0));
 }
@@ -87,6 +89,6 @@ TEST_CASE("Zhang-Zhu: a triaxial extension row (sigma2 = sigma1) is predicted by
   const auto hb = intact_rock(100, 10);
   const double s = sigma1_extension_zhang_zhu_MPa(hb, 0);
   CHECK(zhang_zhu_excess_MPa(hb, s, s, 0) == doctest::Approx(0).scale(100));
-  CHECK(sigma1_zhang_zhu_row_MPa(hb, 150, 150, 0) == doctest::Approx(s));
-  CHECK(sigma1_zhang_zhu_row_MPa(hb, 150, 50, 0) == doctest::Approx(155.909).epsilon(1e-5));
+  CHECK(sigma1_zhang_zhu_row_MPa(hb, 150, 150, 0) == approx(s));
+  CHECK(sigma1_zhang_zhu_row_MPa(hb, 150, 50, 0) == approx(155.909).epsilon(1e-5));
 }

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <cmath>
 
 #include "common/error.hpp"
@@ -19,26 +21,26 @@ TEST_CASE("hoek-brown: GSI 100, D 0 is intact rock exactly") {
 TEST_CASE("hoek-brown: hand calculations") {
   // sigma_ci = 100, m_i = 25, sigma3 = 10: sigma1 = 10 + 100 sqrt(3.5) = 197.0828693...
   const auto intact = intact_rock(100, 25);
-  CHECK(sigma1_MPa(intact, 10) == doctest::Approx(197.08286933869707).epsilon(1e-12));
-  CHECK(tensile_strength_MPa(intact) == doctest::Approx(-4.0));
+  CHECK(sigma1_MPa(intact, 10) == approx(197.08286933869707).epsilon(1e-12));
+  CHECK(tensile_strength_MPa(intact) == approx(-4.0));
   // sigma_cm, a = 0.5, s = 1, m = 10: sigma_ci (10 + 4 - 1) 3.5^-0.5 / 7.5
-  CHECK(global_strength_MPa(intact_rock(100, 10)) == doctest::Approx(100 * 13 / (std::sqrt(3.5) * 7.5)).epsilon(1e-12));
+  CHECK(global_strength_MPa(intact_rock(100, 10)) == approx(100 * 13 / (std::sqrt(3.5) * 7.5)).epsilon(1e-12));
   // D = 1: C_m = 14, C_s = 6; GSI 58: m_b = m_i e^-3, s = e^-7
   const auto disturbed = hoek_brown_from_gsi(50, {58, 10, 1});
-  CHECK(disturbed.m_b == doctest::Approx(10 * std::exp(-3.0)).epsilon(1e-14));
-  CHECK(disturbed.s == doctest::Approx(std::exp(-7.0)).epsilon(1e-14));
+  CHECK(disturbed.m_b == approx(10 * std::exp(-3.0)).epsilon(1e-14));
+  CHECK(disturbed.s == approx(std::exp(-7.0)).epsilon(1e-14));
   // a at GSI 15: 1/2 + (e^-1 - e^-20/3)/6
-  CHECK(a_from_gsi(15) == doctest::Approx(0.5 + (std::exp(-1.0) - std::exp(-20.0 / 3.0)) / 6).epsilon(1e-15));
+  CHECK(a_from_gsi(15) == approx(0.5 + (std::exp(-1.0) - std::exp(-20.0 / 3.0)) / 6).epsilon(1e-15));
   // Hoek & Diederichs 2006: GSI 75, D 0 is the midpoint of the simplified sigmoid, 50 GPa.
-  CHECK(E_rm_simplified_GPa(75, 0) == doctest::Approx(50.0));
-  CHECK(E_rm_generalized_GPa(40, 60, 0) == doctest::Approx(40 * 0.52));
+  CHECK(E_rm_simplified_GPa(75, 0) == approx(50.0));
+  CHECK(E_rm_generalized_GPa(40, 60, 0) == approx(40 * 0.52));
 }
 
 TEST_CASE("hoek-brown: C_m and C_s overrides replace the defaults") {
   GsiDef def{75, 6.6, 0, 20.0, 80.0};
   const auto hb = hoek_brown_from_gsi(74, def);
-  CHECK(hb.m_b == doctest::Approx(6.6 * std::exp(-25.0 / 20)));
-  CHECK(hb.s == doctest::Approx(std::exp(-25.0 / 80)));
+  CHECK(hb.m_b == approx(6.6 * std::exp(-25.0 / 20)));
+  CHECK(hb.s == approx(std::exp(-25.0 / 80)));
   CHECK(C_s_of({75, 6.6, 0.5}) == 7.5);
   CHECK(C_m_of({75, 6.6, 0.5}) == 21.0);
 }
@@ -48,10 +50,10 @@ TEST_CASE("hoek-brown: the slope is the derivative, the envelope closes at the t
   for (double s3 : {0.0, 1.0, 7.5, 30.0}) {
     const double h = 1e-5;
     const double numeric = (sigma1_MPa(hb, s3 + h) - sigma1_MPa(hb, s3 - h)) / (2 * h);
-    CHECK(slope_dsigma1_dsigma3(hb, s3) == doctest::Approx(numeric).epsilon(1e-7));
+    CHECK(slope_dsigma1_dsigma3(hb, s3) == approx(numeric).epsilon(1e-7));
   }
   const double st = tensile_strength_MPa(hb);
-  CHECK(sigma1_MPa(hb, st) == doctest::Approx(st));
+  CHECK(sigma1_MPa(hb, st) == approx(st));
   CHECK(sigma1_MPa(hb, st - 1) == st - 1);
   CHECK(std::isinf(slope_dsigma1_dsigma3(hb, st - 1)));
 }

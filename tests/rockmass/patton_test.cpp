@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,10 +16,10 @@ double tan_deg(double d) { return std::tan(d * M_PI / 180); }
 TEST_CASE("patton: branches meet at the critical normal stress") {
   const Patton p{35, 40, 12, 0};
   const double sc = critical_sigma_n_MPa(p);
-  CHECK(sc == doctest::Approx(12 / (tan_deg(75) - tan_deg(35))));
-  CHECK(sc * tan_deg(75) == doctest::Approx(12 + sc * tan_deg(35)));
-  CHECK(tau_MPa(p, 0.5 * sc) == doctest::Approx(0.5 * sc * tan_deg(75)));  // asperities overridden
-  CHECK(tau_MPa(p, 2 * sc) == doctest::Approx(12 + 2 * sc * tan_deg(35)));  // asperities sheared
+  CHECK(sc == approx(12 / (tan_deg(75) - tan_deg(35))));
+  CHECK(sc * tan_deg(75) == approx(12 + sc * tan_deg(35)));
+  CHECK(tau_MPa(p, 0.5 * sc) == approx(0.5 * sc * tan_deg(75)));  // asperities overridden
+  CHECK(tau_MPa(p, 2 * sc) == approx(12 + 2 * sc * tan_deg(35)));  // asperities sheared
   CHECK(tau_MPa(p, 0) == 0.0);
 }
 
@@ -40,12 +42,12 @@ TEST_CASE("patton: the sigma1-sigma3 form is the largest Mohr circle under the b
 TEST_CASE("patton: round trip through the two-branch Mohr-Coulomb envelope") {
   const Patton p{30, 35, 15, 2};
   const auto env = bilinear_from_patton(p);
-  CHECK(env.breaks_sigma3_MPa[0] == doctest::Approx(transition_sigma3_MPa(p)));
+  CHECK(env.breaks_sigma3_MPa[0] == approx(transition_sigma3_MPa(p)));
   for (double s3 : {0.0, 0.5 * transition_sigma3_MPa(p), 2 * transition_sigma3_MPa(p)})
-    CHECK(sigma1_MPa(env, s3) == doctest::Approx(sigma1_MPa(p, s3)).epsilon(1e-12));
+    CHECK(sigma1_MPa(env, s3) == approx(sigma1_MPa(p, s3)).epsilon(1e-12));
   const auto back = patton_from_bilinear(env);
-  CHECK(back.phi_r_deg == doctest::Approx(30));
-  CHECK(back.i_deg == doctest::Approx(35));
-  CHECK(back.c_a_MPa == doctest::Approx(15));
-  CHECK(back.c_0_MPa == doctest::Approx(2));
+  CHECK(back.phi_r_deg == approx(30));
+  CHECK(back.i_deg == approx(35));
+  CHECK(back.c_a_MPa == approx(15));
+  CHECK(back.c_0_MPa == approx(2));
 }

@@ -8,6 +8,7 @@
 // stops dilating after a few u_c. Bonded, it is the smooth joint (same strengths, same breaks).
 // This is what Bahrani et al. folded into a 75 deg apparent friction on the granulated marble's
 // grain boundaries (35 deg + 40 deg of roughness).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -28,9 +29,20 @@ struct PattonSlip {
   double A = 0;                                   // joint area [m^2]
   double tan_phi_r = 0, tan_phi_ri = 0, tan_i = 0;  // [-]
   double sigma_T = 0;                             // [Pa]
+  double i = 0, u_c = 0;                          // the asperity angle now [rad], the wear length [m] (0: none)
   SlipLimit operator()(double Fn) const {
     if (Fn <= sigma_T * A) return {Fn * tan_phi_ri, tan_i};
     return {Fn * tan_phi_r + A * sigma_T * (tan_phi_ri - tan_phi_r), 0.0};
+  }
+  bool wears() const { return u_c > 0; }
+  // The opening over a further plastic slip du [m], the angle wearing as it goes: the integral
+  // of tan(i e^{-u/u_c}) over [0, du] by composite Simpson, a panel per 0.1 u_c (at most 64).
+  double opening(double du) const {
+    const int n = 2 * std::clamp(static_cast<int>(std::ceil(5 * du / u_c)), 1, 32);
+    const double h = du / n;
+    double sum = std::tan(i) + std::tan(i * std::exp(-du / u_c));
+    for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * std::tan(i * std::exp(-k * h / u_c));
+    return sum * h / 3;
   }
 };
 
@@ -52,9 +64,9 @@ inline RoughProps rough_props(const JointDef& j, const RoughnessDef& r) {
 
 // The slip law after u_p of plastic slip [m].
 inline PattonSlip patton_slip(const RoughProps& q, double A, double u_p) {
-  if (q.u_c <= 0 || u_p <= 0) return {A, q.tan_phi_r, q.tan_phi_ri0, q.tan_i0, q.sigma_T};
+  if (q.u_c <= 0 || u_p <= 0) return {A, q.tan_phi_r, q.tan_phi_ri0, q.tan_i0, q.sigma_T, q.i0, q.u_c};
   const double i = q.i0 * std::exp(-u_p / q.u_c);
-  return {A, q.tan_phi_r, std::tan(q.phi_r + i), std::tan(i), q.sigma_T};
+  return {A, q.tan_phi_r, std::tan(q.phi_r + i), std::tan(i), q.sigma_T, i, q.u_c};
 }
 
 // One step of a rough joint: the joint kernel with Patton's law at the current wear.

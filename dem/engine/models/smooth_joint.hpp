@@ -55,13 +55,20 @@ struct CoulombSlip {
 
 namespace detail {
 // Slip beyond the law's limit is plastic, and dilation raises Fn by Kn tan(dilation) per unit
-// plastic slip (spec 3.6).
+// plastic slip (spec 3.6). A law whose dilation angle changes along the slip (worn asperities)
+// gives the opening over the step's slip itself: one step of a snap-back can slip a good part of
+// the wear length, and the angle at its start would overstate the opening.
 template <typename SlipLaw>
 JointUpdate joint_slip(const JointParams& p, const SlipLaw& law, JointUpdate u) {
   const auto limit = law(u.state.Fn);
   if (std::abs(u.state.Fs) > limit.Fs_max) {
     u.plastic_slip = (std::abs(u.state.Fs) - limit.Fs_max) / p.Ks;
     u.state.Fs = std::copysign(limit.Fs_max, u.state.Fs);
+    if constexpr (requires { law.opening(0.0); })
+      if (limit.tan_dilation > 0 && law.wears()) {
+        u.state.Fn += p.Kn * law.opening(u.plastic_slip);
+        return u;
+      }
     u.state.Fn += p.Kn * u.plastic_slip * limit.tan_dilation;
   }
   return u;
