@@ -211,7 +211,10 @@ std::string test_text(const nlohmann::json& j) {
                      j.at("crack_initiation_MPa").get<double>(), cracks.at("total").get<std::size_t>(),
                      cracks.at("inter_tensile").get<std::size_t>(), cracks.at("inter_shear").get<std::size_t>(),
                      cracks.at("intra_tensile").get<std::size_t>(), cracks.at("intra_shear").get<std::size_t>(),
-                     j.at("steps").get<std::int64_t>(), j.at("wall_time_s").get<double>(), j.at("stop_reason").get<std::string>());
+                     j.at("steps").get<std::int64_t>(), j.at("wall_time_s").get<double>(), j.at("stop_reason").get<std::string>()) +
+         (j.at("stop_reason") == "strain limit" && !j.value("peak_confirmed", true)
+              ? " (no peak before it: the 'peak' is the stress there, a lower bound of the strength)"
+              : "");
 }
 
 void run_test(const TestOptions& o) {
@@ -372,17 +375,27 @@ void run_suite(const SuiteOptions& o) {
     bool operator<(const Key& k) const { return std::tie(test, sigma3) < std::tie(k.test, k.sigma3); }
   };
   std::map<Key, std::vector<std::pair<double, double>>> results;  // (sigma1 or -sigma_t, E_GPa)
+  std::map<Key, int> unpeaked;  // tests that reached the strain limit with no peak: sigma1 is the stress there
   for (const auto& summary : summaries) {
     const std::string test = summary->at("test");
     const double s3 = test == "tension" ? 0.0 : summary->at("sigma3_MPa").get<double>();
     const double value = test == "tension" ? summary->at("sigma3_MPa").get<double>() : summary->at("sigma1_MPa").get<double>();
-    results[{test == "biaxial" ? "triaxial" : test, s3}].emplace_back(value, summary->at("E_GPa").get<double>());
+    const Key key{test == "biaxial" ? "triaxial" : test, s3};
+    results[key].emplace_back(value, summary->at("E_GPa").get<double>());
+    if (summary->value("stop_reason", std::string()) == "strain limit" && !summary->value("peak_confirmed", true)) ++unpeaked[key];
   }
   std::string csv = fmt::format(
       "# Simulated by gbmlab dem suite: material {}, {} seed(s), specimen {:g}x{:g} mm, {} loading, platen velocity {} m/s.\n"
       "# 2D biaxial tests stand for triaxial ones (sigma2 absent). Mean over seeds; sigma1_sd_MPa is the spread\n"
       "# (sample standard deviation; of sigma3 = -sigma_t for tension), empty with one seed.\n",
       m.file, o.seeds, size.width * 1e3, size.height * 1e3, o.loading.loading, o.loading.platen_velocity);
+  for (const auto& [key, n] : unpeaked) {
+    const auto line = fmt::format("{} at sigma3 = {:g} MPa: {} of {} seed(s) reached the {:g} % strain limit with no peak; "
+                                  "their sigma1 is the stress there, a lower bound of the strength",
+                                  key.test, key.sigma3, n, results[key].size(), 100 * o.loading.strain_limit);
+    csv += "# " + line + "\n";
+    say("warning: " + line);
+  }
   csv += csv_line({"test", "sigma3_MPa", "sigma1_MPa", "E_GPa", "basis", "sigma1_sd_MPa", "n_seeds"});
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& [key, values] : results) {
@@ -394,7 +407,8 @@ void run_suite(const SuiteOptions& o) {
                      tension ? std::string() : csv_number(reports::seed_stats(E).mean), "simulated",
                      s.n > 1 ? csv_number(s.sd) : std::string(), std::to_string(s.n)});
     rows.push_back({{"test", key.test}, {"sigma3_MPa", tension ? s.mean : key.sigma3}, {"sigma1_MPa", tension ? 0.0 : s.mean},
-                    {"sigma1_sd_MPa", reports::number_or_null(s.n > 1 ? s.sd : fitting::kNaN)}, {"n_seeds", s.n}});
+                    {"sigma1_sd_MPa", reports::number_or_null(s.n > 1 ? s.sd : fitting::kNaN)}, {"n_seeds", s.n},
+                    {"seeds_without_peak", unpeaked.count(key) ? unpeaked.at(key) : 0}});
   }
   table.add("triaxial.csv", csv);
   table.commit();

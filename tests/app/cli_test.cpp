@@ -210,6 +210,19 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(as_json["rows"][0]["test"] == "tension");
 }
 
+TEST_CASE("cli: a suite row whose tests reached the strain limit with no peak says so in triaxial.csv and its JSON") {
+  const auto dir = scratch("cli_suite_unpeaked");
+  const auto r = gbmlab("dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+                        "--sigma3-MPa 8 --seeds 1 --strain-limit 0.0005 --no-plot --json --out " + (dir / "suite").string(), false);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["rows"].size() == 1);
+  CHECK(j["rows"][0]["seeds_without_peak"] == 1);  // intact marble peaks near 0.15 % strain at 8 MPa
+  std::ifstream csv(dir / "suite" / "triaxial.csv");
+  const std::string text{std::istreambuf_iterator<char>(csv), {}};
+  CHECK(text.find("# triaxial at sigma3 = 8 MPa: 1 of 1 seed(s) reached the 0.05 % strain limit with no peak") != std::string::npos);
+}
+
 TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.csv, a failed member is reported, the rest finish") {
   const auto dir = scratch("cli_ensemble");
   const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
