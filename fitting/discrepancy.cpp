@@ -5,8 +5,8 @@
 #include <future>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <mutex>
+#include <numbers>
 #include <numeric>
 #include <set>
 

@@ -163,7 +163,7 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
 // The error model that best explains residuals e (prediction - value) of the observations whose
 // sigma is not given, after a fit with k free parameters; their sigma is set from it. With a
 // robust loss (huber, cauchy at loss_scale sigmas) the scale is that loss's M-estimate, made
-// consistent at normal scatter: an outlier row no longer inflates every sigma before the loss can
+// consistent at normal scatter: an outlier row inflates every sigma far less before the loss can
 // down-weight it.
 ErrorModel fit_error_model(std::vector<Observation>& observations, std::span<const double> residuals, std::size_t k,
                            Loss loss = Loss::squared, double loss_scale = 2.0);

@@ -56,8 +56,8 @@ struct CoulombSlip {
 namespace detail {
 // Slip beyond the law's limit is plastic, and dilation raises Fn by Kn tan(dilation) per unit
 // plastic slip (spec 3.6). A law whose dilation angle changes along the slip (worn asperities)
-// gives the opening over the step's slip itself: one step of a snap-back can slip a good part of
-// the wear length, and the angle at its start would overstate the opening.
+// gives the opening over the step's slip itself: in a snap-back one step slips far more than its
+// imposed increment, and the angle at the step's start overstated the opening (4 %, rough joint test d).
 template <typename SlipLaw>
 JointUpdate joint_slip(const JointParams& p, const SlipLaw& law, JointUpdate u) {
   const auto limit = law(u.state.Fn);
