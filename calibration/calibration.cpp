@@ -245,7 +245,10 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           const auto m = dem::load_material(def.material, o);
                           if (fs::exists(dir / "summary.json")) {
                             auto kept = dem::load_lab_summary(dir / "summary.json");
-                            if (kept.value("material", std::string()) == m.file) {
+                            // Kept when it is this material's and ended by this stop rule (runs from before
+                            // the strain condition carry no share: 0, and may have stopped at a slip drop).
+                            if (kept.value("material", std::string()) == m.file &&
+                                kept.value("stop_strain_share", 0.0) == need[t].def.stop_strain_share) {
                               ++n_kept;
                               return measured_strength(kept, need[t].def).dump();
                             }
