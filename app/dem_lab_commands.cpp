@@ -197,6 +197,11 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
 }
 
 // A test's summary for a reader: what was run and what it measured.
+// A test that reached the strain limit with no confirmed peak: its "peak" is the stress there.
+bool ended_without_peak(const nlohmann::json& summary) {
+  return summary.value("stop_reason", std::string()) == "strain limit" && !summary.value("peak_confirmed", true);
+}
+
 std::string test_text(const nlohmann::json& j) {
   const std::string test = j.at("test");
   const auto& cracks = j.at("cracks");
@@ -212,9 +217,7 @@ std::string test_text(const nlohmann::json& j) {
                      cracks.at("inter_tensile").get<std::size_t>(), cracks.at("inter_shear").get<std::size_t>(),
                      cracks.at("intra_tensile").get<std::size_t>(), cracks.at("intra_shear").get<std::size_t>(),
                      j.at("steps").get<std::int64_t>(), j.at("wall_time_s").get<double>(), j.at("stop_reason").get<std::string>()) +
-         (j.at("stop_reason") == "strain limit" && !j.value("peak_confirmed", true)
-              ? " (no peak before it: the 'peak' is the stress there, a lower bound of the strength)"
-              : "");
+         (ended_without_peak(j) ? " (no peak before it: the 'peak' is the stress there, a lower bound of the strength)" : "");
 }
 
 void run_test(const TestOptions& o) {
@@ -382,7 +385,7 @@ void run_suite(const SuiteOptions& o) {
     const double value = test == "tension" ? summary->at("sigma3_MPa").get<double>() : summary->at("sigma1_MPa").get<double>();
     const Key key{test == "biaxial" ? "triaxial" : test, s3};
     results[key].emplace_back(value, summary->at("E_GPa").get<double>());
-    if (summary->value("stop_reason", std::string()) == "strain limit" && !summary->value("peak_confirmed", true)) ++unpeaked[key];
+    if (ended_without_peak(*summary)) ++unpeaked[key];
   }
   std::string csv = fmt::format(
       "# Simulated by gbmlab dem suite: material {}, {} seed(s), specimen {:g}x{:g} mm, {} loading, platen velocity {} m/s.\n"

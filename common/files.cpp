@@ -17,6 +17,15 @@ std::optional<std::size_t> available_memory_bytes() {
   return std::nullopt;
 }
 
+std::optional<std::uintmax_t> available_disk_bytes(const std::filesystem::path& dir) {
+  std::error_code ec;
+  auto existing = std::filesystem::absolute(dir, ec);
+  while (!ec && !std::filesystem::exists(existing, ec) && existing != existing.parent_path()) existing = existing.parent_path();
+  const auto space = std::filesystem::space(existing, ec);
+  if (ec) return std::nullopt;
+  return space.available;
+}
+
 std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw_input_error(path.string(), 0, "", "is a folder, not a file");

@@ -380,16 +380,12 @@ SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force
   OutputSet finals(dir, force);
   for (const auto& name : scene_output_files()) finals.reserve(name);
   finals.check_writable();
-  std::error_code ec;
-  auto existing = std::filesystem::absolute(dir, ec);
-  while (!ec && !std::filesystem::exists(existing) && existing.has_parent_path() && existing != existing.parent_path())
-    existing = existing.parent_path();
-  const auto disk = std::filesystem::space(existing, ec);
-  if (!ec && history_bytes_estimate(scene) > static_cast<double>(disk.available))
+  const double history_bytes = history_bytes_estimate(scene);
+  if (const auto free = available_disk_bytes(dir); free && history_bytes > static_cast<double>(*free))
     throw_input_error(scene.file, 0, "output_every",
                       "{} steps every {} would write about {:.3g} GB of history; {} has {:.3g} GB free: write less often",
-                      scene.steps, scene.output_every, history_bytes_estimate(scene) * 1e-9, existing.string(),
-                      static_cast<double>(disk.available) * 1e-9);
+                      scene.steps, scene.output_every, history_bytes * 1e-9, dir.string(), static_cast<double>(*free) * 1e-9);
+  std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
 

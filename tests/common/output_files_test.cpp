@@ -1,10 +1,13 @@
 #include <doctest/doctest.h>
 
+#include "tests/approx.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/output_files.hpp"
 
 namespace fs = std::filesystem;
@@ -75,4 +78,16 @@ TEST_CASE("output set: a folder that cannot be made or written is refused before
   CHECK_FALSE(fs::exists(dir / "new"));
   gbmlab::check_folder_writable(dir);
   CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
+}
+
+TEST_CASE("files: the free disk of a folder not made yet is that of its nearest existing ancestor") {
+  const auto dir = fresh_dir("not_made_yet");
+  const auto here = gbmlab::available_disk_bytes(fs::temp_directory_path());
+  const auto below = gbmlab::available_disk_bytes(dir / "a" / "b");
+  REQUIRE(here.has_value());
+  REQUIRE(below.has_value());
+  CHECK(*here > 0);
+  // Other processes write meanwhile: the same filesystem within 1 %.
+  CHECK(static_cast<double>(*below) == approx(static_cast<double>(*here)).epsilon(0.01));
+  CHECK_FALSE(fs::exists(dir));  // asking makes nothing
 }
