@@ -40,7 +40,7 @@ struct PattonSlip {
   double opening(double du) const {
     const int n = 2 * std::clamp(static_cast<int>(std::ceil(5 * du / u_c)), 1, 32);
     const double h = du / n;
-    double sum = std::tan(i) + std::tan(i * std::exp(-du / u_c));
+    double sum = tan_i + std::tan(i * std::exp(-du / u_c));
     for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * std::tan(i * std::exp(-k * h / u_c));
     return sum * h / 3;
   }
