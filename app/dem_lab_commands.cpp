@@ -162,7 +162,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
     say(fmt::format("{}continuing from {}", who, checkpoint.path.string()));
   }
   check_folder_writable(dir);
-  fs::create_directories(dir);
+  make_output_folder(dir);
   LabResult r;
   try {
     r = run_lab_test(

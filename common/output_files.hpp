@@ -40,6 +40,10 @@ private:
 // for the check are removed again).
 void check_folder_writable(const std::filesystem::path& dir);
 
+// create_directories(dir), made again if a parent vanishes meanwhile (a concurrent check of a
+// sibling folder removes the empty parents it made); throws InputError naming dir on failure.
+void make_output_folder(const std::filesystem::path& dir);
+
 // Writes content to path via path + ".tmp" and a rename.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 

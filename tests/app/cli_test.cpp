@@ -234,8 +234,11 @@ TEST_CASE("cli: a suite under mpirun -np 2 writes the serial suite's triaxial.cs
       if (line.rfind("#", 0) != 0) rows += line + "\n";
     return rows;
   };
-  REQUIRE(gbmlab(suite + (dir / "serial").string() + " --jobs 1").code == 0);
-  REQUIRE(gbmlab(suite + (dir / "two").string() + " --jobs 2").code == 0);
+  for (const char* jobs : {"1", "2"}) {
+    const auto r = gbmlab(suite + (dir / (jobs[0] == '1' ? "serial" : "two")).string() + " --jobs " + jobs);
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+  }
   CHECK(table(dir / "two" / "triaxial.csv") == table(dir / "serial" / "triaxial.csv"));
   // Open MPI refuses root unless told; CI runs as root.
   const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " GBMLAB_BINARY_DIR "/gbmlab ";

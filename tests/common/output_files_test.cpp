@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -90,4 +92,30 @@ TEST_CASE("files: the free disk of a folder not made yet is that of its nearest 
   // Other processes write meanwhile: the same filesystem within 1 %.
   CHECK(static_cast<double>(*below) == approx(static_cast<double>(*here)).epsilon(0.01));
   CHECK_FALSE(fs::exists(dir));  // asking makes nothing
+}
+
+TEST_CASE("output set: sibling folders under a new root, checked and written by two threads at once, all succeed") {
+  // A suite's specimens are written side by side; one thread's check removes the empty root it
+  // made while the other is making its folder in it.
+  const auto root = fresh_dir("siblings");
+  int failures = 0;
+  std::mutex m;
+  for (int rep = 0; rep < 200; ++rep) {
+    fs::remove_all(root);
+    auto work = [&](int k) {
+      try {
+        gbmlab::OutputSet out(root / ("seed" + std::to_string(k)) / "specimen", false);
+        out.add("a.csv", "x\n");
+        out.check_writable();
+        out.commit();
+      } catch (const gbmlab::InputError& e) {
+        std::lock_guard lock(m);
+        MESSAGE(std::string(e.what()));
+        ++failures;
+      }
+    };
+    std::thread a(work, 1), b(work, 2);
+    a.join(), b.join();
+  }
+  CHECK(failures == 0);
 }
