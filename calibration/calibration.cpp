@@ -255,7 +255,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           }
                           const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
-                          fs::create_directories(dir);
+                          make_output_folder(dir);
                           // A point's folder is named by its index: a checkpoint of another material there is stale.
                           const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name, 0, 60, true};
                           const auto r = dem::run_lab_test(w, need[t].def, {}, def.stop, cp);
