@@ -175,7 +175,7 @@ std::string variant_text(const rockmass::TrialVariant& v) {
   return fmt::format("noise {} ({:g} % of sigma_t); sd {}; UCS rows x{}, one confined level x{}; {}-{} {} levels{}{}{}",
                      noise, 100 * v.tension_relative, v.sd_in_file ? "given in the file" : "not given (estimated)",
                      v.ucs_replicates, v.confined_replicates, v.min_levels, v.max_levels, v.uneven ? "uneven" : "even",
-                     v.outlier ? "; one row 6 sd off" : "", v.robust ? "; Huber loss" : "",
+                     v.outlier ? "; one row 6 sd off" : "", v.loss == fitting::Loss::huber ? "; Huber loss" : v.loss == fitting::Loss::cauchy ? "; Cauchy loss" : "",
                      v.wide_effects ? "; effect sizes from nearly absent to large" : "");
 }
 
@@ -208,25 +208,28 @@ void run_trials(const TrialsOptions& o) {
       "switched on at a value the workflow is not told (or none). Rows: the hidden effect; columns: the first effect the "
       "workflow named. False alarm: an effect named on data with none.\n",
       o.seeds, o.alpha);
-  std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z\n";
+  std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z,set_aside,outlier_found\n";
   nlohmann::json variants = nlohmann::json::array();
   for (const auto& v : chosen) {
     const auto s = rockmass::run_hidden_effect_trials(o.seeds, diagnose_def(o.alpha, {}), v);
     const int none = s.trials.count("none") ? s.trials.at("none") : 0;
     const int alarms = none - (s.named_right.count("none") ? s.named_right.at("none") : 0);
-    md += fmt::format("\n## {}\n\n{}. False alarms {}/{} ({:.1f} %).\n\n{}", v.name, variant_text(v), alarms, none,
-                      none ? 100.0 * alarms / none : 0.0, rockmass::confusion_markdown(s));
+    const auto with_aside = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.set_aside > 0; });
+    const auto found = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.outlier_found; });
+    md += fmt::format("\n## {}\n\n{}. False alarms {}/{} ({:.1f} %). A row set aside as an outlier in {} of {} files{}.\n\n{}",
+                      v.name, variant_text(v), alarms, none, none ? 100.0 * alarms / none : 0.0, with_aside, s.outcomes.size(),
+                      v.outlier ? fmt::format(", the planted one in {}", found) : "", rockmass::confusion_markdown(s));
     if (v.wide_effects)
       md += "\nNamed right against the hidden effect's size in units of its standard error:\n\n" + rockmass::power_markdown(s);
     nlohmann::json trials = nlohmann::json::array();
     std::map<std::string, unsigned> seed_of;
     for (const auto& t : s.outcomes) {
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", v.name, t.truth, ++seed_of[t.truth], t.named,
-                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, t.estimate, t.std_err, t.size_z);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", v.name, t.truth, ++seed_of[t.truth], t.named,
+                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, t.estimate, t.std_err, t.size_z, t.set_aside, t.outlier_found ? 1 : 0);
       trials.push_back({{"truth", t.truth}, {"seed", seed_of[t.truth]}, {"named", t.named}, {"named_right", t.named_right},
                         {"recovered", t.recovered}, {"value", reports::number_or_null(t.value)},
                         {"estimate", reports::number_or_null(t.estimate)}, {"std_err", reports::number_or_null(t.std_err)},
-                        {"size_z", reports::number_or_null(t.size_z)}});
+                        {"size_z", reports::number_or_null(t.size_z)}, {"set_aside", t.set_aside}, {"outlier_found", t.outlier_found}});
     }
     variants.push_back({{"variant", v.name}, {"description", variant_text(v)}, {"false_alarms", alarms},
                         {"trials_without_effect", none}, {"trials", trials}});
@@ -286,7 +289,7 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_option("--seeds", t->seeds, "trials per hidden effect and variant")->capture_default_str();
   tr->add_option("--variants", t->variants,
                  "how the trial files look: all, or some of known-sigma, proportional-2%, proportional-5%, proportional-10%, "
-                 "absolute-2MPa, replicates-2.5%, few-uneven-levels, outlier, outlier-robust, mix, power-curve-3%")
+                 "absolute-2MPa, replicates-2.5%, few-uneven-levels, proportional-3%, outlier, outlier-robust, outlier-cauchy, mix, power-curve-3%")
       ->delimiter(',')
       ->capture_default_str();
   tr->add_option("--alpha", t->alpha, "as for diagnose")->capture_default_str();

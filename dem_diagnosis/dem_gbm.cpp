@@ -449,6 +449,7 @@ std::vector<calibration::Target> responses_of(const std::vector<fitting::Observa
 
 fitting::DiagnoseDef serial(fitting::DiagnoseDef d) {
   d.parallel = false;  // the DEM runs are the parallel part; a model built on first use is built once
+  d.outlier_alpha = 0;  // not yet tried on DEM trial files (their committed rates are without it)
   return d;
 }
 

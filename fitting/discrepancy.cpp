@@ -226,6 +226,12 @@ double loss_consistency(Loss loss, double k) {
 
 }  // namespace
 
+double sigma_of(const ErrorModel& m, const Observation& o) {
+  if (o.sigma_given || !m.estimated) return o.sigma;
+  const double c = std::max(m.relative, o.min_relative);
+  return o.informs_error ? std::sqrt(m.sigma_abs * m.sigma_abs + c * c * o.value * o.value) : std::max(c * std::abs(o.value), 1e-9);
+}
+
 ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double> e, std::size_t k, Loss loss,
                            double loss_scale) {
   ErrorModel m;
@@ -272,16 +278,21 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
     if (best.x.empty() || r.f < best.f) best = std::move(r);
   }
   std::tie(m.sigma_abs, m.relative) = unpack(best.x);
-  for (auto& o : obs) {
-    if (o.sigma_given) continue;
-    const double c = std::max(m.relative, o.min_relative);
-    o.sigma = o.informs_error ? std::sqrt(m.sigma_abs * m.sigma_abs + c * c * o.value * o.value) : std::max(c * std::abs(o.value), 1e-9);
-  }
+  for (auto& o : obs) o.sigma = sigma_of(m, o);
   return m;
 }
 
-Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {
-  detail::gsl_errors_as_results();
+namespace {
+
+// The row the final model explains worst: its deleted (externally studentized) residual, the
+// row's misfit to the final model fitted without it, against Student's t.
+struct RowTest {
+  std::size_t index = 0;
+  double statistic = 0, p_value = 1;
+};
+
+std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyModel& model, std::span<const Observation> obs,
+                                                           const DiagnoseDef& def) {
   Layout L;
   L.base = model.base_parameters();
   L.effects = model.effects();
@@ -425,11 +436,129 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
   for (std::size_t i = 0; i < n; ++i) ss += std::pow(d.final_responses[i] - work[i].value, 2);
   d.gap_after_rms = std::sqrt(ss / static_cast<double>(n));
   for (const auto& o : work) d.sigma.push_back(o.sigma);
+
+  // The rows are tested against the final model with the best candidate of the last round added,
+  // significant or not: an effect not yet named leaves its signature in a few rows, which the
+  // final model alone would call outliers; a bad row stays bad under every effect.
+  std::optional<RowTest> worst;
+  auto tested = active;
+  auto tested_from = d.final_fit.values;
+  std::size_t k_final = d.final_fit.n_free;
+  if (const auto& last = d.rounds.back(); !last.chosen && !last.ranking.empty() && !last.ranking.front().fit.values.empty()) {
+    tested.insert(L.index_of(last.ranking.front().effect));
+    tested_from = last.ranking.front().fit.values;
+    k_final = last.ranking.front().fit.n_free;
+  }
+  if (def.outlier_alpha > 0 && n > k_final + 4) {
+    std::vector<RowTest> tests(n);
+    auto test_row = [&](std::size_t i) {
+      std::vector<Observation> others(work.begin(), work.end());
+      others.erase(others.begin() + static_cast<std::ptrdiff_t>(i));
+      const CachedModel without_model(model, others);
+      const auto without = fit_active(without_model, others, L, tested, tested_from, def);
+      std::vector<double> pred;
+      RowTest t{i, 0, 1};
+      if (without.values.empty() || !std::isfinite(without.rss) || !cached.predict(without.values, pred)) return void(tests[i] = t);
+      // The uncertainty of the prediction itself (g' C g, g by differences): a row at the end of
+      // the range is predicted by extrapolation.
+      double var_pred = 0;
+      if (without.covariance_ok) {
+        const std::size_t P = without.values.size();
+        std::vector<double> g(P, 0.0), up;
+        for (std::size_t q = 0; q < P; ++q) {
+          if (!(without.std_err[q] > 0) || !std::isfinite(without.std_err[q])) continue;
+          auto x = without.values;
+          const double h = 1e-3 * without.std_err[q];
+          x[q] += h;
+          if (cached.predict(x, up)) g[q] = (up[i] - pred[i]) / h;
+        }
+        for (std::size_t a = 0; a < P; ++a)
+          for (std::size_t b = 0; b < P; ++b) var_pred += g[a] * without.covariance[a * P + b] * g[b];
+      }
+      // Known sigmas are the scale; an estimated error model keeps its shape and its scale is
+      // re-estimated from the other rows, so the row neither pulls the fit nor widens its own sigma.
+      const double dof = static_cast<double>(n - 1 - k_final);
+      const double scale = estimated && dof > 0 ? std::sqrt(chi2_of(without) / dof) : 1.0;
+      t.statistic = (pred[i] - work[i].value) / (scale * std::sqrt(work[i].sigma * work[i].sigma + std::max(var_pred, 0.0)));
+      t.p_value = !estimated ? 2 * gsl_cdf_ugaussian_Q(std::abs(t.statistic)) : dof > 0 ? 2 * gsl_cdf_tdist_Q(std::abs(t.statistic), dof) : 1.0;
+      tests[i] = t;
+    };
+    if (def.parallel) {
+      std::vector<std::future<void>> jobs;
+      for (std::size_t i = 0; i < n; ++i) jobs.push_back(std::async(std::launch::async, test_row, i));
+      for (auto& j : jobs) j.get();
+    } else {
+      for (std::size_t i = 0; i < n; ++i) test_row(i);
+    }
+    worst = *std::min_element(tests.begin(), tests.end(), [](const auto& a, const auto& b) { return a.p_value < b.p_value; });
+  }
   d.evaluations = cached.evaluations();
+  return {std::move(d), worst};
+}
+
+}  // namespace
+
+Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {
+  detail::gsl_errors_as_results();
+  std::vector<Observation> used(obs.begin(), obs.end());
+  std::vector<std::size_t> row_of(obs.size());  // index in obs of each used row
+  std::iota(row_of.begin(), row_of.end(), 0);
+  auto [d, worst] = diagnose_rows(model, used, def);
+  std::vector<FlaggedRow> flagged;
+  // One bad specimen inflates the estimated scatter of every row and can hide a real effect or
+  // fake one. A row the final model fails beyond chance (Bonferroni over the rows) is flagged; the
+  // search is rerun without it, and its result is taken only when the effects named change
+  // (otherwise the row stays in: a misfit that changes nothing is the model's to explain, not a
+  // bad specimen's). At most one row in ten is set aside.
+  const std::size_t most = def.outlier_alpha > 0 ? std::max<std::size_t>(1, obs.size() / 10) : 0;
+  std::size_t set_aside = 0;
+  while (set_aside < most && worst && worst->p_value < def.outlier_alpha / static_cast<double>(used.size())) {
+    const std::size_t j = worst->index, i = row_of[j];
+    FlaggedRow row{i, obs[i].label, obs[i].line, obs[i].value, d.final_responses[j], worst->statistic, worst->p_value, false};
+    auto fewer = used;
+    fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(j));
+    std::pair<Diagnosis, std::optional<RowTest>> next;
+    try {
+      next = diagnose_rows(model, fewer, def);
+    } catch (const InputError&) {  // too few rows left to discriminate
+      flagged.push_back(row);
+      break;
+    }
+    row.set_aside = next.first.added != d.added;
+    flagged.push_back(row);
+    if (!row.set_aside) break;
+    ++set_aside;
+    used = std::move(fewer);
+    row_of.erase(row_of.begin() + static_cast<std::ptrdiff_t>(j));
+    next.first.evaluations += d.evaluations;  // the runs with the row count too
+    std::tie(d, worst) = std::move(next);
+  }
+  if (set_aside > 0) {  // every row in the per-point vectors and the gaps again, the set-aside ones predicted
+    std::vector<double> sigma(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) sigma[i] = sigma_of(d.error_model, obs[i]);
+    for (std::size_t j = 0; j < used.size(); ++j) sigma[row_of[j]] = d.sigma[j];
+    std::vector<double> base(obs.size()), final(obs.size());
+    if (!model.predict(obs, given_parameters(model), base) || !model.predict(obs, d.final_fit.values, final))
+      throw_input_error("", 0, "parameters", "the model cannot be evaluated on the rows set aside");
+    double before = 0, after = 0;
+    d.base_z.assign(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      d.base_z[i] = (base[i] - obs[i].value) / sigma[i];
+      before += std::pow(base[i] - obs[i].value, 2), after += std::pow(final[i] - obs[i].value, 2);
+    }
+    d.gap_before_rms = std::sqrt(before / static_cast<double>(obs.size()));
+    d.gap_after_rms = std::sqrt(after / static_cast<double>(obs.size()));
+    d.base_responses = std::move(base), d.final_responses = std::move(final), d.sigma = std::move(sigma);
+  }
+  d.flagged = std::move(flagged);
   d.verdict = d.added.empty()
                   ? "no candidate effect explains the disagreement beyond measurement noise"
                   : fmt::format("added {}: RMS gap {:.3g} -> {:.3g}", fmt::join(d.added, ", "), d.gap_before_rms,
                                 d.gap_after_rms);
+  for (const auto& r : d.flagged)
+    d.verdict += fmt::format("; {} ({:.4g}) {}", r.label, r.value,
+                             r.set_aside ? "set aside as an outlier: without it the effects named change"
+                                         : "is beyond chance but changes nothing, kept");
   return d;
 }
 

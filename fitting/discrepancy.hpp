@@ -17,7 +17,12 @@
 //     the candidates, AICc and BIC; the winner is the significant candidate with the lowest
 //     AICc, or none;
 //  5. add it and refit, reporting the gap per point before and after;
-//  6. repeat with the remaining candidates until none is significant.
+//  6. repeat with the remaining candidates until none is significant;
+//  7. test every row against the final model (with the last round's best candidate) refitted
+//     without it: its externally studentized residual, Bonferroni over the rows at outlier_alpha.
+//     A row beyond chance is flagged; steps 1-6 rerun without it, and that result is taken when
+//     it names other effects (the row hid or faked one), else the row stays; at most one row in
+//     ten is set aside.
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -92,6 +97,7 @@ struct DiagnoseDef {
   Loss loss = Loss::squared;  // huber/cauchy: an outlier row weighs less (loss_scale in units of sigma)
   double loss_scale = 2.0;
   std::vector<std::string> candidates;  // effects to consider (names from the catalogue); empty: all
+  double outlier_alpha = 0.01;  // step 7 below: family-wise over the rows (gross errors only); 0: no outlier step
 };
 
 struct RangeDisagreement {
@@ -139,6 +145,17 @@ struct Round {
   std::optional<std::string> chosen;
 };
 
+// A row the final model fails beyond chance (step 7).
+struct FlaggedRow {
+  std::size_t index = 0;     // in the observations given
+  std::string label;
+  std::size_t line = 0;
+  double value = 0, predicted = 0;  // measured, and the final model's prediction when it was tested
+  double statistic = 0;      // externally studentized residual: (prediction of the fit without it - value) / its sd
+  double p_value = 1;        // two-sided (Student's t with an estimated error model, else normal), before Bonferroni
+  bool set_aside = false;    // the search without it named other effects, and its result is the one reported
+};
+
 struct Diagnosis {
   std::string model;
   std::vector<double> base_responses, final_responses;
@@ -147,11 +164,12 @@ struct Diagnosis {
   std::vector<Round> rounds;
   std::vector<std::string> added;         // effects the workflow added, in order
   FitResult final_fit;                    // all parameters (base + every effect), names included
-  double gap_before_rms = 0;              // RMS of (prediction - value), base as given [response units]
+  double gap_before_rms = 0;              // RMS of (prediction - value) over every row, base as given [response units]
   double gap_after_rms = 0;               // same, final model
   std::size_t evaluations = 0;            // distinct model evaluations
   ErrorModel error_model;                 // of the final fit
   std::vector<double> sigma;              // per observation, as the final tests used it
+  std::vector<FlaggedRow> flagged;        // rows beyond chance under the final model, set aside or kept (step 7)
   std::string verdict;
 };
 
@@ -170,6 +188,9 @@ ErrorModel fit_error_model(std::vector<Observation>& observations, std::span<con
 
 // The model as given: base parameters at their values, every effect absent.
 std::vector<double> given_parameters(const DiscrepancyModel& model);
+
+// An observation's sigma under an error model: its own when given, else the model's at its value.
+double sigma_of(const ErrorModel& m, const Observation& o);
 
 // Localisation of a residual vector (used for the base model and every null fit).
 Localisation localise(std::span<const Observation> observations, std::span<const double> z, double z_flag);

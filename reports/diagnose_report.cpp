@@ -39,6 +39,14 @@ nlohmann::json error_model_json(const fitting::ErrorModel& m, std::size_t n) {
           {"test", "F test (the scale profiled out), Bonferroni over the candidates, and AICc"}};
 }
 
+nlohmann::json flagged_json(const fitting::Diagnosis& d) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& f : d.flagged)
+    rows.push_back({{"label", f.label}, {"line", f.line}, {"measured_MPa", f.value}, {"predicted_MPa", f.predicted},
+                    {"studentized_residual", f.statistic}, {"p_value", f.p_value}, {"set_aside", f.set_aside}});
+  return rows;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const HbGsiDiagnosis& r) {
@@ -64,6 +72,7 @@ nlohmann::json to_json(const HbGsiDiagnosis& r) {
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
           {"points", points},
           {"error_model", error_model_json(d.error_model, r.observations.size())},
+          {"flagged_rows", flagged_json(d)},
           {"evaluations", d.evaluations},
           {"verdict", d.verdict}};
 }
@@ -119,6 +128,15 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
                            "profiled out).\n\n",
                            em.n_estimated, r.observations.size(), g4(em.sigma_abs), g4(em.relative), em.replicate_groups)
              : std::string("Measurement error: every row gives sigma1_sd_MPa; candidates judged by the likelihood ratio.\n\n");
+  if (!d.flagged.empty()) {
+    out += "Rows the final model fails beyond chance (externally studentized residual: the misfit to the model refitted "
+           "without the row, in its standard deviation; Bonferroni over the rows at 1 %). A row is set aside only when the "
+           "search without it names other effects.\n\n| row | line | measured MPa | predicted MPa | studentized residual | p | |\n|---|---:|---:|---:|---:|---:|---|\n";
+    for (const auto& f : d.flagged)
+      out += fmt::format("| {} | {} | {} | {} | {:+.1f} | {:.2g} | {} |\n", f.label, f.line, g4(f.value), g4(f.predicted),
+                         f.statistic, f.p_value, f.set_aside ? "set aside: the effects named change without it" : "kept: changes nothing");
+    out += "\n";
+  }
   out += "## Where the base model disagrees (normalised residuals z = (model - data)/sigma)\n\n";
   for (const auto& g : d.base_where.groups)
     out += fmt::format("- {}: n = {}, mean z = {:+.2f}, rms z = {:.2f}, {} beyond |z| > 2\n", g.group, g.n, g.mean_z,

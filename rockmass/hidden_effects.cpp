@@ -40,8 +40,10 @@ std::vector<TrialVariant> trial_variants() {
   { auto t = lab("absolute-2MPa"); t.relative = 0; t.absolute = 2.0; t.tension_relative = 0.1; v.push_back(t); }
   { auto t = lab("replicates-2.5%"); t.relative = 0.025; t.ucs_replicates = 2; t.confined_replicates = 2; v.push_back(t); }
   { auto t = lab("few-uneven-levels"); t.min_levels = 4; t.max_levels = 6; t.uneven = true; v.push_back(t); }
+  { auto t = lab("proportional-3%"); v.push_back(t); }  // the outlier variants without their outlier
   { auto t = lab("outlier"); t.outlier = true; v.push_back(t); }
-  { auto t = lab("outlier-robust"); t.outlier = true; t.robust = true; v.push_back(t); }
+  { auto t = lab("outlier-robust"); t.outlier = true; t.loss = fitting::Loss::huber; v.push_back(t); }
+  { auto t = lab("outlier-cauchy"); t.outlier = true; t.loss = fitting::Loss::cauchy; v.push_back(t); }
   { auto t = lab("mix"); t.relative = 0.05; t.absolute = 0.5; t.ucs_replicates = 2; t.confined_replicates = 2;
     t.min_levels = 4; t.max_levels = 6; t.uneven = true; v.push_back(t); }
   { auto t = lab("true-triaxial-3%"); t.true_triaxial = true; v.push_back(t); }
@@ -128,7 +130,7 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   for (std::size_t k = 0; k < obs.size(); ++k) {
     auto [v, sd] = noisy(clean[k]);
     if (clean[k] > 0) v = std::max(v, 0.2 * clean[k]);  // no lab file holds a strength that noise made vanish
-    if (k == outlier) v = clean[k] + 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);
+    if (k == outlier) c.outlier_sigma1_MPa = v = clean[k] + 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);
     if (obs[k].group == "tension") {
       c.measured.points.push_back(row(TestKind::tension, std::min(v, -1e-3), 0, sd));
     } else {
@@ -151,6 +153,11 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
   const auto result = diagnose_hb_gsi(c.intact, c.measured, def);
   const auto& d = result.diagnosis;
   out.named = d.added.empty() ? "none" : d.added.front();
+  for (const auto& r : d.flagged) {
+    if (!r.set_aside) continue;
+    ++out.set_aside;
+    out.outlier_found |= c.outlier_sigma1_MPa && r.value == *c.outlier_sigma1_MPa;
+  }
   out.named_right = out.named == c.effect;
   if (c.effect == "none") {
     out.recovered = out.named_right;
@@ -176,7 +183,7 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
 
 HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& given, const TrialVariant& variant) {
   auto def = given;
-  if (variant.robust) def.loss = fitting::Loss::huber;
+  if (variant.loss != fitting::Loss::squared) def.loss = variant.loss;
   HiddenEffectSummary s;
   s.labels = {"none"};
   for (const auto& e : HbGsiModel(100, 10, 70).effects()) s.labels.push_back(e.name);

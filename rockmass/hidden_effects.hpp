@@ -4,6 +4,7 @@
 // seeded lab-size noise, to check that the workflow names the right effect and recovers its
 // parameter within its reported uncertainty. The confusion matrix is the evidence.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct HiddenEffectCase {
   std::string parameter;  // the effect parameter whose recovery is checked ("" for none)
   double value = 0;       // its hidden value
   LabData intact, measured;
+  std::optional<double> outlier_sigma1_MPa;  // the planted outlier row's sigma1, if any
 };
 
 // How trial files look: the noise, replicates, confinement levels, an outlier, whether the rows
@@ -32,7 +34,7 @@ struct TrialVariant {
   int min_levels = 6, max_levels = 12;  // confined rock-mass levels
   bool uneven = false;             // levels crowded at low confinement
   bool outlier = false;            // one confined row 6 sd off
-  bool robust = false;             // diagnose with a Huber loss
+  fitting::Loss loss = fitting::Loss::squared;  // the loss the diagnosis fits with
   bool wide_effects = false;       // effect sizes from nearly absent to large (the power curve)
   bool true_triaxial = false;      // half the confined rows with sigma2 > sigma3 (always for intermediate_stress)
 };
@@ -49,6 +51,8 @@ struct HiddenEffectOutcome {
   double estimate = 0, std_err = 0, value = 0;
   double interval = 0;       // half-width of the 95 % interval, t(0.975, n - p) std_err
   double size_z = 0;         // |value - absent| / std_err: how large the hidden effect was against its own error
+  std::size_t set_aside = 0; // rows the diagnosis set aside as outliers
+  bool outlier_found = false;  // the planted outlier among them
 };
 
 HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def = {});

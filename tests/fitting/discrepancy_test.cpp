@@ -164,3 +164,42 @@ TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise g
   CHECK(d.rounds.front().ranking.front().F > 0);
   CHECK(d.error_model.sigma_abs == approx(0.1).epsilon(0.35));
 }
+
+TEST_CASE("discrepancy: a bad row that hides an effect is set aside and the effect named, one that changes nothing is kept") {
+  const Toy toy;
+  auto lab_file = [](double c, unsigned seed, bool bad_row) {
+    auto obs = data(c, 0, 5, seed);
+    for (auto& o : obs) o.sigma_given = false, o.sigma = 1.0;
+    if (bad_row) obs[7].value += (seed % 2 ? 8 : -8) * 0.1;  // one specimen 8 sd off
+    return obs;
+  };
+  DiagnoseDef without_step7;
+  without_step7.outlier_alpha = 0;
+  int named_without = 0, named_with = 0, planted_set_aside = 0, clean_set_aside = 0, clean_alarms = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const auto obs = lab_file(0.01, seed, true);
+    const auto off = diagnose(toy, obs, without_step7);
+    const auto on = diagnose(toy, obs);
+    named_without += !off.added.empty() && off.added.front() == "bend";
+    named_with += !on.added.empty() && on.added.front() == "bend";
+    for (const auto& f : on.flagged) planted_set_aside += f.set_aside && f.index == 7;
+    CHECK(on.final_responses.size() == obs.size());  // every row predicted, the set-aside one too
+    const auto clean = diagnose(toy, lab_file(0, seed, false));
+    clean_alarms += !clean.added.empty();
+    for (const auto& f : clean.flagged) clean_set_aside += f.set_aside;
+  }
+  // Measured: named 2 of 20 without step 7, 13 with it, the bad row set aside 14 times; clean
+  // files: nothing set aside, no effect named.
+  CHECK(named_with >= named_without + 8);
+  CHECK(planted_set_aside >= 10);
+  CHECK(clean_set_aside <= 1);
+  CHECK(clean_alarms <= 2);
+  // A strong bend is named with or without the bad row: the row is flagged, and kept.
+  const auto strong = diagnose(toy, lab_file(0.05, 1, true));
+  REQUIRE_FALSE(strong.added.empty());
+  CHECK(strong.added.front() == "bend");
+  REQUIRE(strong.flagged.size() == 1);
+  CHECK(strong.flagged.front().index == 7);
+  CHECK_FALSE(strong.flagged.front().set_aside);
+  CHECK(std::abs(strong.flagged.front().statistic) > 5);  // 8 sd, less what the refit without it absorbs
+}
