@@ -1,21 +1,39 @@
 #!/usr/bin/env bash
-# The paper's Table 3 and failure envelopes from the virtual lab (about 100 min on 2 cores): the
-# Table 1-2 micro-properties on the full 20 x 50 mm specimen, 3 seeds of intact marble (tension,
-# UCS, biaxial 3.5-35 MPa) and of granulated marble (tension, UCS), one seed of granulated
-# biaxial tests (3.5, 10, 35 MPa); then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write
-# reports/dem_marble/ (replaced). Runs go to RUNS_DIR (default runs/table3); every suite keeps
-# its finished tests, so after an interruption the same command continues where it stopped.
+# The paper's Table 3 and failure envelopes from the virtual lab: the Table 1-2 micro-properties
+# on the full 20 x 50 mm specimen, 3 seeds of intact marble (tension, UCS, biaxial 3.5-35 MPa) and
+# of granulated marble (tension, UCS), one seed of granulated biaxial tests (3.5, 10, 35 MPa);
+# then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write the report folder (replaced),
+# with timing.md: every phase's and every test's wall time.
+#
+#   scripts/table3.sh [RUNS_DIR]            adaptive loading (the default) -> reports/dem_marble_adaptive/
+#   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
+#
+# Runs go to RUNS_DIR (default runs/table3, runs/table3_fixed); every suite keeps its finished
+# tests, so after an interruption the same command continues where it stopped.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
-runs=${1:-runs/table3}
 gbmlab=build/gbmlab
-# The loading that made the committed reports/dem_marble/ (before adaptive loading was the default);
-# drop it to rerun Table 3 with the default adaptive loading. The post-peak stop rule has been
-# stricter since (5 records in a row), so a rerun can find a later peak where the old rule stopped early.
-loading=(--loading fixed --platen-velocity-m-s 0.025)
+case "${LOADING:-adaptive}" in
+  adaptive) loading=(); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
+  # The loading that made the committed reports/dem_marble/ (before adaptive loading was the
+  # default). The post-peak stop rule has been stricter since (5 records in a row, and 20 % of the
+  # peak strain past it), so a rerun can find a later peak where the old rule stopped early.
+  fixed) loading=(--loading fixed --platen-velocity-m-s 0.025); runs=${1:-runs/table3_fixed}; report=reports/dem_marble ;;
+  *) echo "table3.sh: LOADING must be adaptive or fixed" >&2; exit 2 ;;
+esac
+mkdir -p "$runs"
+phases="$runs/phases.tsv"
+: > "$phases"
+phase() {  # phase NAME COMMAND...: runs it and notes its wall time
+  local name=$1 t0=$SECONDS
+  shift
+  "$@"
+  printf '%s\t%s\n' "$name" $((SECONDS - t0)) >> "$phases"
+}
 
-$gbmlab dem suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 "${loading[@]}" \
+phase "intact: genesis x 3, tension, UCS, biaxial 3.5-35 MPa, 3 seeds" \
+  $gbmlab dem suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 "${loading[@]}" \
   --out "$runs/intact" --force
 # The granulated specimens are the intact ones: genesis and grains do not read the smooth-joint properties.
 for seed in 1 2 3; do
@@ -25,21 +43,24 @@ for seed in 1 2 3; do
     [ -e "$dir/specimen" ] || cp -r "$runs/intact/seed$seed/specimen" "$dir/"
   done
 done
-$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 "${loading[@]}" \
+phase "granulated: tension, UCS, 3 seeds" \
+  $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 "${loading[@]}" \
   --out "$runs/granulated" --force
 for test in tension ucs; do
   [ -e "$runs/granulated_confined/seed1/$test" ] || cp -r "$runs/granulated/seed1/$test" "$runs/granulated_confined/seed1/"
 done
-$gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 "${loading[@]}" \
+phase "granulated: biaxial 3.5, 10, 35 MPa, seed 1" \
+  $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 "${loading[@]}" \
   --out "$runs/granulated_confined" --force
 $gbmlab dem compare --intact "$runs/intact" --granulated "$runs/granulated" \
-  --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out reports/dem_marble --force
-cp "$runs/intact/triaxial.csv" reports/dem_marble/triaxial_intact.csv
-cp "$runs/granulated/triaxial.csv" reports/dem_marble/triaxial_granulated.csv
-cp "$runs/granulated_confined/triaxial.csv" reports/dem_marble/triaxial_granulated_confined_seed1.csv
+  --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out "$report" --force
+cp "$runs/intact/triaxial.csv" "$report"/triaxial_intact.csv
+cp "$runs/granulated/triaxial.csv" "$report"/triaxial_granulated.csv
+cp "$runs/granulated_confined/triaxial.csv" "$report"/triaxial_granulated_confined_seed1.csv
 # The simulated tables are lab data to the rock-mass commands: the paper's Section-4 analysis,
 # run on the virtual lab's intact and granulated marble.
-$gbmlab hb fit reports/dem_marble/triaxial_intact.csv --tension exclude --json > reports/dem_marble/hb_fit_intact.json
-$gbmlab rockmass analyze --intact reports/dem_marble/triaxial_intact.csv \
-  --measured reports/dem_marble/triaxial_granulated_confined_seed1.csv --out reports/dem_marble/rockmass --force > /dev/null
-echo "gbmlab table3: reports/dem_marble/ (table3.md, envelopes.png, crack pictures); runs in $runs/"
+$gbmlab hb fit "$report"/triaxial_intact.csv --tension exclude --json > "$report"/hb_fit_intact.json
+$gbmlab rockmass analyze --intact "$report"/triaxial_intact.csv \
+  --measured "$report"/triaxial_granulated_confined_seed1.csv --out "$report"/rockmass --force > /dev/null
+scripts/lab_timing.py "$phases" "$runs/intact" "$runs/granulated" "$runs/granulated_confined" > "$report/timing.md"
+echo "gbmlab table3: $report/ (table3.md, envelopes.png, crack pictures, timing.md); runs in $runs/"
