@@ -196,11 +196,12 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
   return summary;
 }
 
-// A test's summary for a reader: what was run and what it measured.
 // A test that reached the strain limit with no confirmed peak: its "peak" is the stress there.
 bool ended_without_peak(const nlohmann::json& summary) {
   return summary.value("stop_reason", std::string()) == "strain limit" && !summary.value("peak_confirmed", true);
 }
+
+// A test's summary for a reader: what was run and what it measured.
 
 std::string test_text(const nlohmann::json& j) {
   const std::string test = j.at("test");
@@ -276,9 +277,8 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
   if (kept.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
     refuse("platen_velocity_m_s", fmt::format("{} m/s", kept.value("platen_velocity_m_s", 0.0)), fmt::format("{} m/s", o.platen_velocity));
   if (kept.value("loading", std::string("fixed")) != o.loading) refuse("loading", kept.value("loading", std::string("fixed")), o.loading);
-  // Runs before the stop rule took the strain past the peak into account carry no share: 0.
-  if (kept.value("stop_strain_share", 0.0) != o.stop_strain_share)
-    refuse("stop_strain_share", fmt::format("{}", kept.value("stop_strain_share", 0.0)), fmt::format("{}", o.stop_strain_share));
+  if (const double share = summary_stop_strain_share(kept); share != o.stop_strain_share)
+    refuse("stop_strain_share", fmt::format("{}", share), fmt::format("{}", o.stop_strain_share));
   if (kept.value("specimen_width_m", 0.0) != size.width || kept.value("specimen_height_m", 0.0) != size.height)
     refuse("specimen_width_m", fmt::format("{:g} x {:g} mm", 1e3 * kept.value("specimen_width_m", 0.0), 1e3 * kept.value("specimen_height_m", 0.0)),
            fmt::format("{:g} x {:g} mm", 1e3 * size.width, 1e3 * size.height));

@@ -246,9 +246,9 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           if (fs::exists(dir / "summary.json")) {
                             auto kept = dem::load_lab_summary(dir / "summary.json");
                             // Kept when it is this material's and ended by this stop rule (runs from before
-                            // the strain condition carry no share: 0, and may have stopped at a slip drop).
+                            // the strain condition may have stopped at a slip drop).
                             if (kept.value("material", std::string()) == m.file &&
-                                kept.value("stop_strain_share", 0.0) == need[t].def.stop_strain_share) {
+                                dem::summary_stop_strain_share(kept) == need[t].def.stop_strain_share) {
                               ++n_kept;
                               return measured_strength(kept, need[t].def).dump();
                             }

@@ -385,9 +385,7 @@ SceneResult run_scene(Scene& scene, const std::filesystem::path& dir, bool force
     throw_input_error(scene.file, 0, "output_every",
                       "{} steps every {} would write about {:.3g} GB of history; {} has {:.3g} GB free: write less often",
                       scene.steps, scene.output_every, history_bytes * 1e-9, dir.string(), static_cast<double>(*free) * 1e-9);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw_input_error(dir.string(), 0, "", "cannot create output directory: {}", ec.message());
+  make_output_folder(dir);
 
   auto& w = scene.world;
   if (!w.ready) prepare(w);

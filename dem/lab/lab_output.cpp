@@ -99,6 +99,8 @@ nlohmann::json load_lab_summary(const std::filesystem::path& file) {
   }
 }
 
+double summary_stop_strain_share(const nlohmann::json& summary) { return summary.value("stop_strain_share", 0.0); }
+
 nlohmann::json specimen_summary(const Specimen& s) {
   const auto c = counts(s);
   return {{"material", s.material_file}, {"width_m", s.def.width}, {"height_m", s.def.height}, {"seed", s.def.seed},

@@ -19,6 +19,9 @@ std::string cracks_csv(const LabResult& r);
 nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::string& material);
 // Reads a summary.json a test wrote; InputError naming the file when it is missing or not JSON.
 nlohmann::json load_lab_summary(const std::filesystem::path& file);
+// The post-peak stop rule's strain share a summary's test ended by; summaries from before the
+// strain condition carry none: 0.
+double summary_stop_strain_share(const nlohmann::json& summary);
 nlohmann::json specimen_summary(const Specimen& s);
 
 // Particles (radius, grain) as a point cloud, and the cracks as points with their normal.
