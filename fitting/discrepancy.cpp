@@ -551,6 +551,7 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
     d.base_responses = std::move(base), d.final_responses = std::move(final), d.sigma = std::move(sigma);
   }
   d.flagged = std::move(flagged);
+  d.outlier_alpha = def.outlier_alpha;
   d.verdict = d.added.empty()
                   ? "no candidate effect explains the disagreement beyond measurement noise"
                   : fmt::format("added {}: RMS gap {:.3g} -> {:.3g}", fmt::join(d.added, ", "), d.gap_before_rms,

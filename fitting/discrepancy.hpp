@@ -170,6 +170,7 @@ struct Diagnosis {
   ErrorModel error_model;                 // of the final fit
   std::vector<double> sigma;              // per observation, as the final tests used it
   std::vector<FlaggedRow> flagged;        // rows beyond chance under the final model, set aside or kept (step 7)
+  double outlier_alpha = 0;               // the family-wise level they were tested at (DiagnoseDef's)
   std::string verdict;
 };
 

@@ -129,9 +129,11 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
                            em.n_estimated, r.observations.size(), g4(em.sigma_abs), g4(em.relative), em.replicate_groups)
              : std::string("Measurement error: every row gives sigma1_sd_MPa; candidates judged by the likelihood ratio.\n\n");
   if (!d.flagged.empty()) {
-    out += "Rows the final model fails beyond chance (externally studentized residual: the misfit to the model refitted "
-           "without the row, in its standard deviation; Bonferroni over the rows at 1 %). A row is set aside only when the "
-           "search without it names other effects.\n\n| row | line | measured MPa | predicted MPa | studentized residual | p | |\n|---|---:|---:|---:|---:|---:|---|\n";
+    out += fmt::format("Rows the final model fails beyond chance (externally studentized residual: the misfit to the model "
+                       "refitted without the row, in its standard deviation; Bonferroni over the rows at {:g} %). A row is "
+                       "set aside only when the search without it names other effects.\n\n| row | line | measured MPa | "
+                       "predicted MPa | studentized residual | p | |\n|---|---:|---:|---:|---:|---:|---|\n",
+                       100 * d.outlier_alpha);
     for (const auto& f : d.flagged)
       out += fmt::format("| {} | {} | {} | {} | {:+.1f} | {:.2g} | {} |\n", f.label, f.line, g4(f.value), g4(f.predicted),
                          f.statistic, f.p_value, f.set_aside ? "set aside: the effects named change without it" : "kept: changes nothing");

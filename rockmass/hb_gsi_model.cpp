@@ -11,8 +11,8 @@
 
 namespace gbmlab::rockmass {
 
-HbGsiModel::HbGsiModel(double sigma_ci_MPa, double m_i, double gsi_start)
-    : sigma_ci_(sigma_ci_MPa), m_i_(m_i), gsi_start_(gsi_start) {}
+HbGsiModel::HbGsiModel(double sigma_ci_MPa, double m_i_intact, double gsi_start)
+    : sigma_ci_(sigma_ci_MPa), m_i_(m_i_intact), gsi_start_(gsi_start) {}
 
 std::vector<fitting::Parameter> HbGsiModel::base_parameters() const {
   return {{"sigma_ci_MPa", sigma_ci_, 1e-3, 1e5}, {"m_i", m_i_, 1e-3, 1e3}, {"gsi", gsi_start_, 0.0, 100.0}};

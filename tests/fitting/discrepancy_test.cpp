@@ -202,4 +202,6 @@ TEST_CASE("discrepancy: a bad row that hides an effect is set aside and the effe
   CHECK(strong.flagged.front().index == 7);
   CHECK_FALSE(strong.flagged.front().set_aside);
   CHECK(std::abs(strong.flagged.front().statistic) > 5);  // 8 sd, less what the refit without it absorbs
+  CHECK(strong.outlier_alpha == DiagnoseDef{}.outlier_alpha);  // the level the report states
+  CHECK(diagnose(toy, lab_file(0.05, 1, true), without_step7).flagged.empty());
 }
