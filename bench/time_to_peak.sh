@@ -4,12 +4,13 @@
 # 500-step ramp, force read every 1000 steps, the run ends below 0.7 of the peak) on pack2d.py's
 # packing, both cores each.
 #   bench/time_to_peak.sh [GEO=s10k] [WORK_DIR=/tmp/gbmlab_bench]
-#   C_IN=20 C_GB=6 STRENGTH=0.1 bench/time_to_peak.sh    (the defaults)
+#   C_IN=20 C_GB=6 STRENGTH=1 bench/time_to_peak.sh    (the defaults)
 # The peer's bonds (BrittleBeam, cohesion C_IN inside grains and C_GB on boundaries [MPa]) as
-# shipped (100/30) reach no peak within 0.8 % strain (shared/peers/RESULTS.md), so both codes'
-# strengths are lowered: ESyS's by C_IN/C_GB, gbmlab's Table 1-2 strengths by STRENGTH; E = 20 GPa
-# in both. The laws differ (a BrittleBeam is not a parallel bond), so the peaks differ; what is
-# compared is the wall time each code needs to reach its own peak, and its steps.
+# shipped (100/30) reach no peak within 0.8 % strain (shared/peers/RESULTS.md); at a fifth of that
+# (20/6) the s2k packing peaks at 0.83 %. gbmlab keeps the bench's Table 1-2 strengths (times
+# STRENGTH); E = 20 GPa in both. The laws differ (a BrittleBeam is not a parallel bond), so the
+# peaks differ; what is compared is the wall time each code needs to reach its own peak, and its
+# steps.
 # Needs: build/gbmlab_dem_bench, esys-particle, python3-numpy, python3-scipy.
 # Writes WORK_DIR/time_to_peak.csv (gbmlab) and WORK_DIR/esys/runs/full_GEO.out (ESyS's RESULT).
 set -euo pipefail
@@ -29,7 +30,7 @@ esac
 
 out=$work/time_to_peak.csv
 /usr/bin/time -f "gbmlab wall %e s" "$root/build/gbmlab_dem_bench" "runs/$geo.geo" --to-peak --E-GPa 20 \
-  --strength-factor "${STRENGTH:-0.1}" --threads 2 | tee "$out"
+  --strength-factor "${STRENGTH:-1}" --threads 2 | tee "$out"
 
 # fulltest.sh with the strengths passed through (it forwards a fixed list of variables to mpirun).
 sed 's/-x MINSTEPS/-x MINSTEPS -x C_IN -x C_GB/' fulltest.sh > fulltest_strength.sh
