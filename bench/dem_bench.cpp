@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
   app.add_option("GEO", geo_path, "LSMGeometry file (mm) from shared/peers/esys/pack2d.py")->required();
   app.add_option("--steps", steps, "timed steps")->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
-  app.add_option("--threads", threads, "thread counts")->delimiter(',');
+  app.add_option("--threads", threads, "thread counts (--to-peak: the first)")->delimiter(',');
   app.add_option("--E-GPa", E_GPa, "contact and bond modulus E_c = E_bar (the peers' runs use 20)")->capture_default_str();
   app.add_flag("--file-order", file_order, "keep the file's particle order (default: Z order)");
   app.add_option("--model", model, "gbm (parallel bonds + smooth joints) or pb (parallel bonds only)")->capture_default_str();
@@ -189,12 +189,14 @@ int main(int argc, char** argv) {
   try {
     const auto geo = file_order ? read_geo(geo_path) : spatially_sorted(read_geo(geo_path));
     if (to_peak) {
-      fmt::print("geo,model,E_GPa,strength_factor,particles,threads,strain_per_step,dt_s,steps_to_peak,wall_to_peak_s,"
-                 "steps,wall_s,peak_stress_MPa,peak_strain\n");
+      if (!(strain_per_step > 0 && strain_per_step < 1e-3))
+        throw_input_error("", 0, "--strain-per-step", "must lie in (0, 1e-3), got {}", strain_per_step);
       omp_set_num_threads(threads.front());
       auto w = build(geo, model == "gbm", E_GPa * 1e9, strength_factor);
       prepare(w);
       const auto r = run_to_peak(w, geo, strain_per_step, max_steps);
+      fmt::print("geo,model,E_GPa,strength_factor,particles,threads,strain_per_step,dt_s,steps_to_peak,wall_to_peak_s,"
+                 "steps,wall_s,peak_stress_MPa,peak_strain\n");
       fmt::print("{},{},{},{},{},{},{:g},{:.4g},{},{:.1f},{},{:.1f},{:.4g},{:.4g}\n", geo_path, model, E_GPa,
                  strength_factor, w.particles.size(), threads.front(), strain_per_step, w.dt, r.peak_step,
                  r.wall_to_peak_s, r.steps, r.wall_s, r.peak_stress * 1e-6, r.peak_strain);
