@@ -202,7 +202,6 @@ bool ended_without_peak(const nlohmann::json& summary) {
 }
 
 // A test's summary for a reader: what was run and what it measured.
-
 std::string test_text(const nlohmann::json& j) {
   const std::string test = j.at("test");
   const auto& cracks = j.at("cracks");
