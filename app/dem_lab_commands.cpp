@@ -95,6 +95,7 @@ void run_specimen(const SpecimenOptions& o) {
 struct LoadingOptions {
   std::string loading = "adaptive";
   double platen_velocity = 0.0125, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
+  std::optional<double> cracking_factor;  // none: no cap after the first crack
   std::optional<double> stop_fraction;
   double stop_strain_share = 0.2;
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
@@ -121,6 +122,8 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.loading = o.loading == "adaptive" ? Loading::adaptive : Loading::fixed;
   require_range(o.fast_factor, 1, 100, "--fast-factor");
   d.fast_factor = o.fast_factor;
+  if (o.cracking_factor) require_range(*o.cracking_factor, 1, o.fast_factor, "--cracking-factor");
+  d.cracking_factor = o.cracking_factor;
   require_range(o.unbalanced_target, 1e-7, 0.1, "--unbalanced-target");
   d.unbalanced_target = o.unbalanced_target;
   require_range(o.strain_limit, 1e-6, 0.5, "--strain-limit");
@@ -142,9 +145,10 @@ std::vector<std::string> test_files(bool with_plot) {
 // What makes a test this test: a checkpoint of another one is never continued.
 std::string fingerprint(const Specimen& s, const MaterialDef& m, const LabDef& d) {
   return fmt::format("material {}; specimen {:g} x {:g} mm seed {} ({} particles); test {} sigma3 {} Pa; loading {} "
-                     "{} m/s x{}; strain limit {}; stop {} past {} of the peak strain; record every {}",
+                     "{} m/s x{} (cracked x{}, unbalanced {}); strain limit {}; stop {} past {} of the peak strain; record every {}",
                      m.file, s.def.width * 1e3, s.def.height * 1e3, s.def.seed, s.x.size(), lab_test_name(d.test), d.sigma3,
-                     d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor,
+                     d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor, d.cracking_factor.value_or(d.fast_factor),
+                     d.unbalanced_target,
                      d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.stop_strain_share, d.record_every);
 }
 
@@ -278,6 +282,15 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
   if (kept.value("loading", std::string("fixed")) != o.loading) refuse("loading", kept.value("loading", std::string("fixed")), o.loading);
   if (const double share = summary_stop_strain_share(kept); share != o.stop_strain_share)
     refuse("stop_strain_share", fmt::format("{}", share), fmt::format("{}", o.stop_strain_share));
+  if (o.loading == "adaptive") {
+    if (kept.value("fast_factor", 0.0) != o.fast_factor)
+      refuse("fast_factor", fmt::format("{}", kept.value("fast_factor", 0.0)), fmt::format("{}", o.fast_factor));
+    if (const double f = summary_cracking_factor(kept), now = o.cracking_factor.value_or(o.fast_factor); f != now)
+      refuse("cracking_factor", fmt::format("{}", f), fmt::format("{}", now));
+    // before it was written every adaptive test held the default
+    if (const double u = kept.value("unbalanced_target", LabDef{}.unbalanced_target); u != o.unbalanced_target)
+      refuse("unbalanced_target", fmt::format("{}", u), fmt::format("{}", o.unbalanced_target));
+  }
   if (kept.value("specimen_width_m", 0.0) != size.width || kept.value("specimen_height_m", 0.0) != size.height)
     refuse("specimen_width_m", fmt::format("{:g} x {:g} mm", 1e3 * kept.value("specimen_width_m", 0.0), 1e3 * kept.value("specimen_height_m", 0.0)),
            fmt::format("{:g} x {:g} mm", 1e3 * size.width, 1e3 * size.height));
@@ -429,6 +442,8 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
                      "each platen or grip [m/s] (adaptive: the speed near the peak)")
       ->capture_default_str();
   c->add_option("--fast-factor", o.fast_factor, "adaptive: the fastest speed, x --platen-velocity-m-s")->capture_default_str();
+  c->add_option("--cracking-factor", o.cracking_factor,
+                "adaptive: cap the speed at this x --platen-velocity-m-s once the specimen has cracked (default: no cap)");
   c->add_option("--unbalanced-target", o.unbalanced_target,
                 "adaptive: the unbalanced-force ratio the speed is held to (lower: slower, closer to quasi-static)")
       ->capture_default_str();

@@ -126,6 +126,8 @@ void validate(const LabDef& def) {
   if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
   if (def.stop_records < 1) throw_input_error("", 0, "stop_records", "must be at least 1, got {}", def.stop_records);
   require_range(def.stop_strain_share, 0, 10, "stop_strain_share");
+  require_range(def.fast_factor, 1, 100, "fast_factor");
+  if (def.cracking_factor) require_range(*def.cracking_factor, 1, def.fast_factor, "cracking_factor");
 }
 
 // Stage 1: platens or grips, lateral servo walls, real inertia and the automatic timestep.
@@ -188,8 +190,8 @@ struct PlatenSpeed {
     return from + f * (to - from);
   }
 
-  // A record at step k with its unbalanced-force ratio.
-  void observe(const LabDef& def, std::int64_t k, double unbalanced_ratio) {
+  // A record at step k with its unbalanced-force ratio; cracked: the loading has broken a bond.
+  void observe(const LabDef& def, std::int64_t k, double unbalanced_ratio, bool cracked) {
     if (def.loading == Loading::fixed || k + 1 < def.ramp_steps) return;
     ratios.push_back(unbalanced_ratio);
     if (ratios.size() > static_cast<std::size_t>(def.unbalanced_records)) ratios.erase(ratios.begin());
@@ -199,7 +201,10 @@ struct PlatenSpeed {
     from = at(def, k);
     const double scale = R > 0 ? std::sqrt(def.unbalanced_target / R) : 1 + def.speed_change;
     to = from * std::clamp(scale, 1 - 2 * def.speed_change, 1 + def.speed_change);
-    to = std::clamp(to, def.platen_velocity, def.fast_factor * def.platen_velocity);
+    // Down to the cracking cap no faster than the ratio's own slowest change: no jump.
+    const double fastest = (cracked ? def.cracking_factor.value_or(def.fast_factor) : def.fast_factor) * def.platen_velocity;
+    to = std::clamp(std::min(to, std::max(fastest, from * (1 - 2 * def.speed_change))), def.platen_velocity,
+                    def.fast_factor * def.platen_velocity);
     decided = k;
   }
 };
@@ -417,7 +422,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
     } else if (st.peak > 0 && strength < def.post_peak_drop * st.peak && r.cracks_at_peak.total() > 0) {
       st.past_peak = true;  // a real peak, with cracks: not a start-up fluctuation of an intact specimen
     }
-    st.speed.observe(def, k, rec.unbalanced_ratio);
+    st.speed.observe(def, k, rec.unbalanced_ratio, rec.cracks.total() > 0);
     if (mon.due()) {
       const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);

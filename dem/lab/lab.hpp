@@ -45,8 +45,12 @@ struct LabDef {
   // twice that down per record, linearly within a record, and kept between platen_velocity and
   // fast_factor x platen_velocity. The ratio rises with the rate (the 10 x 25 mm intact marble:
   // 2e-4 at 0.0125 m/s, 2e-3 at 0.05) and in brittle failure; granulated specimens stay near
-  // 1e-4 even at 0.1 m/s, so they load fast.
+  // 1e-4 even at 0.1 m/s, so they load fast. cracking_factor, when set, caps the speed at that x
+  // platen_velocity once the loading has broken a bond (the ratio measures inertia, not the rate
+  // of damage). Off by default: at full size it cost 2.6x the steps of the 35 MPa test and moved
+  // no measured stress beyond the path scatter (bench/RESULTS.md).
   double fast_factor = 8;             // [-]
+  std::optional<double> cracking_factor;  // [-], in [1, fast_factor]; none: fast_factor
   double unbalanced_target = 5e-4;    // [-]
   int unbalanced_records = 5;
   double speed_change = 0.25;         // [-]

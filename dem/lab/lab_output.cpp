@@ -75,6 +75,8 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"platen_velocity_m_s", r.def.platen_velocity},
           {"loading", r.def.loading == Loading::adaptive ? "adaptive" : "fixed"},
           {"fast_factor", r.def.loading == Loading::adaptive ? nlohmann::json(r.def.fast_factor) : nlohmann::json()},
+          {"cracking_factor", r.def.loading == Loading::adaptive ? nlohmann::json(r.def.cracking_factor.value_or(r.def.fast_factor)) : nlohmann::json()},
+          {"unbalanced_target", r.def.loading == Loading::adaptive ? nlohmann::json(r.def.unbalanced_target) : nlohmann::json()},
           {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
           {"stop_strain_share", r.def.stop_strain_share},
@@ -100,6 +102,13 @@ nlohmann::json load_lab_summary(const std::filesystem::path& file) {
 }
 
 double summary_stop_strain_share(const nlohmann::json& summary) { return summary.value("stop_strain_share", 0.0); }
+
+double summary_cracking_factor(const nlohmann::json& summary) {
+  const auto f = summary.find("cracking_factor");
+  if (f != summary.end() && f->is_number()) return f->get<double>();
+  const auto fast = summary.find("fast_factor");
+  return fast != summary.end() && fast->is_number() ? fast->get<double>() : 0.0;
+}
 
 nlohmann::json specimen_summary(const Specimen& s) {
   const auto c = counts(s);

@@ -22,6 +22,9 @@ nlohmann::json load_lab_summary(const std::filesystem::path& file);
 // The post-peak stop rule's strain share a summary's test ended by; summaries from before the
 // strain condition carry none: 0.
 double summary_stop_strain_share(const nlohmann::json& summary);
+// The cracking cap of an adaptive test's summary (x its platen velocity); one written before the
+// cap loaded at up to its fast_factor throughout.
+double summary_cracking_factor(const nlohmann::json& summary);
 nlohmann::json specimen_summary(const Specimen& s);
 
 // Particles (radius, grain) as a point cloud, and the cracks as points with their normal.

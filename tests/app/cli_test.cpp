@@ -202,6 +202,14 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto other_stop = gbmlab(suite + " --force --stop-strain-share 0");
   CHECK(other_stop.code == 1);
   CHECK(other_stop.out.find("kept run used 0.2, this suite 0") != std::string::npos);
+  // ... nor one loaded under a cracking cap (the kept ones had none); a cap above the fastest
+  // speed is refused.
+  const auto other_cap = gbmlab(suite + " --force --cracking-factor 4");
+  CHECK(other_cap.code == 1);
+  CHECK(other_cap.out.find("cracking_factor") != std::string::npos);
+  const auto too_fast = gbmlab(suite + " --force --cracking-factor 9");
+  CHECK(too_fast.code == 1);
+  CHECK(too_fast.out.find("--cracking-factor") != std::string::npos);
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 2);
   // Every dem command prints JSON on request: here the suite's rows.

@@ -249,7 +249,7 @@ TEST_CASE("materials: with roughness every grain boundary is a rough joint with 
 }
 
 TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E within 1 %, in fewer steps") {
-  auto run = [](Loading loading) {
+  auto run = [](Loading loading, std::optional<double> cracking_factor = std::nullopt) {
     SpecimenDef d;
     d.width = 4e-3, d.height = 10e-3, d.seed = 7;
     auto w = build_world(make_specimen(intact(), d), intact());
@@ -257,24 +257,40 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
     L.test = LabTest::ucs;
     L.loading = loading;
     L.platen_velocity = 0.0125;  // the rate study's reference; adaptive goes faster while the specimen stays quasi-static
+    L.cracking_factor = cracking_factor;
     return run_lab_test(w, L);
   };
-  const auto slow = run(Loading::fixed), adaptive = run(Loading::adaptive);
+  const auto slow = run(Loading::fixed), adaptive = run(Loading::adaptive), capped = run(Loading::adaptive, 2);
   REQUIRE(slow.peak_confirmed);
   REQUIRE(adaptive.peak_confirmed);
-  CHECK(adaptive.peak_stress == approx(slow.peak_stress).epsilon(0.01));
-  CHECK(adaptive.E == approx(slow.E).epsilon(0.01));
-  // Crack counts at the peak follow the chaotic crack sequence: a 4 % change of a fixed rate
-  // moves them by several per cent too (reports/adaptive_loading/README.md).
-  CHECK(static_cast<double>(adaptive.cracks_at_peak.total()) ==
-        approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.1));
-  CHECK(adaptive.steps < slow.steps);
+  REQUIRE(capped.peak_confirmed);
+  for (const auto* r : {&adaptive, &capped}) {
+    CHECK(r->peak_stress == approx(slow.peak_stress).epsilon(0.01));
+    CHECK(r->E == approx(slow.E).epsilon(0.01));
+    // Crack counts at the peak follow the chaotic crack sequence: a 4 % change of a fixed rate
+    // moves them by several per cent too (reports/adaptive_loading/README.md).
+    CHECK(static_cast<double>(r->cracks_at_peak.total()) ==
+          approx(static_cast<double>(slow.cracks_at_peak.total())).epsilon(0.1));
+  }
+  CHECK(adaptive.steps < capped.steps);
+  CHECK(capped.steps < slow.steps);
   // The speed did change: above the reference while the specimen stayed quasi-static, never past
-  // fast_factor (8) times it.
-  double fastest = 0;
-  for (const auto& rec : adaptive.records) fastest = std::max(fastest, rec.platen_velocity);
-  CHECK(fastest > 1.5 * 0.0125);
-  CHECK(fastest <= 8 * 0.0125 * (1 + 1e-12));
+  // fast_factor (8) times it; with the cap, at most twice the reference from two records after the
+  // first crack on (the most a record slows down is by half, and 8x -> 2x takes two).
+  auto fastest = [](const LabResult& r, bool once_cracked) {
+    double v = 0;
+    std::size_t first_cracked = 0;
+    for (std::size_t k = 0; k < r.records.size(); ++k) {
+      if (!first_cracked && r.records[k].cracks.total() > 0) first_cracked = k;
+      if (!once_cracked || (first_cracked && k > first_cracked + 2)) v = std::max(v, r.records[k].platen_velocity);
+    }
+    return v;
+  };
+  CHECK(fastest(adaptive, false) > 1.5 * 0.0125);
+  CHECK(fastest(adaptive, false) <= 8 * 0.0125 * (1 + 1e-12));
+  CHECK(fastest(adaptive, true) > 2 * 0.0125);  // what the cap takes away
+  CHECK(fastest(capped, true) <= 2 * 0.0125 * (1 + 1e-12));
+  CHECK(fastest(capped, true) > 0);
 }
 
 TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a real one") {
