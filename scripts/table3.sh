@@ -5,7 +5,7 @@
 # then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write the report folder (replaced),
 # with timing.md: every phase's and every test's wall time.
 #
-#   scripts/table3.sh [RUNS_DIR]            adaptive loading (the default) -> reports/dem_marble_adaptive/
+#   scripts/table3.sh [RUNS_DIR]            adaptive loading, capped at 0.025 m/s once cracked -> reports/dem_marble_adaptive/
 #   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
 #
 # Runs go to RUNS_DIR (default runs/table3, runs/table3_fixed); every suite keeps its finished
@@ -15,7 +15,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
 gbmlab=build/gbmlab
 case "${LOADING:-adaptive}" in
-  adaptive) loading=(); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
+  # The cracking cap: intact peaks closer to the slow fixed rate (bench/RESULTS.md).
+  adaptive) loading=(--cracking-factor 2); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
   # The loading that made the committed reports/dem_marble/ (before adaptive loading was the
   # default). The post-peak stop rule has been stricter since (5 records in a row, and 20 % of the
   # peak strain past it), so a rerun can find a later peak where the old rule stopped early.

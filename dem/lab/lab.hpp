@@ -47,8 +47,8 @@ struct LabDef {
   // 2e-4 at 0.0125 m/s, 2e-3 at 0.05) and in brittle failure; granulated specimens stay near
   // 1e-4 even at 0.1 m/s, so they load fast. cracking_factor, when set, caps the speed at that x
   // platen_velocity once the loading has broken a bond (the ratio measures inertia, not the rate
-  // of damage). Off by default: at full size it cost 2.6x the steps of the 35 MPa test and moved
-  // no measured stress beyond the path scatter (bench/RESULTS.md).
+  // of damage). Off by default: at 2 it brings the intact peaks closer to the slow fixed rate
+  // (UCS +0.3 % against +1.9 %) for 1.7x the steps, 2.6x at full size and 35 MPa (bench/RESULTS.md).
   double fast_factor = 8;             // [-]
   std::optional<double> cracking_factor;  // [-], in [1, fast_factor]; none: fast_factor
   double unbalanced_target = 5e-4;    // [-]
