@@ -275,8 +275,8 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   CHECK(adaptive.steps < capped.steps);
   CHECK(capped.steps < slow.steps);
   // The speed did change: above the reference while the specimen stayed quasi-static, never past
-  // fast_factor (8) times it; with the cap, at most twice the reference from two records after the
-  // first crack on (the most a record slows down is by half, and 8x -> 2x takes two).
+  // fast_factor (8) times it; with the cap, at most twice the reference from the third record
+  // after the first crack on (a record slows down by at most half: 8x -> 2x takes two).
   auto fastest = [](const LabResult& r, bool once_cracked) {
     double v = 0;
     std::size_t first_cracked = 0;
