@@ -188,28 +188,24 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   const auto again = gbmlab(suite + " --force");
   CHECK(again.code == 0);
   CHECK(again.out.find("kept from an earlier run") != std::string::npos);
-  // ... but never a kept run made at another rate, which would mix into the table unseen.
-  const auto slower = gbmlab(suite + " --force --platen-velocity 0.025");
-  CHECK(slower.code == 1);
-  CHECK(slower.out.find("platen_velocity_m_s") != std::string::npos);
-  // ... nor one of another specimen size (issue 14's probe, item 6: the header claimed the new size).
+  // ... but never a kept run made otherwise, which would mix into the table unseen; nor a cap
+  // above the fastest speed.
   auto resized_suite = suite;
   resized_suite.replace(resized_suite.find("4x10"), 4, "4x12");
-  const auto resized = gbmlab(resized_suite + " --force");
-  CHECK(resized.code == 1);
-  CHECK(resized.out.find("kept run used 4 x 10 mm, this suite 4 x 12 mm") != std::string::npos);
-  // ... nor one that stopped by another post-peak rule.
-  const auto other_stop = gbmlab(suite + " --force --stop-strain-share 0");
-  CHECK(other_stop.code == 1);
-  CHECK(other_stop.out.find("kept run used 0.2, this suite 0") != std::string::npos);
-  // ... nor one loaded under a cracking cap (the kept ones had none); a cap above the fastest
-  // speed is refused.
-  const auto other_cap = gbmlab(suite + " --force --cracking-factor 4");
-  CHECK(other_cap.code == 1);
-  CHECK(other_cap.out.find("cracking_factor") != std::string::npos);
-  const auto too_fast = gbmlab(suite + " --force --cracking-factor 9");
-  CHECK(too_fast.code == 1);
-  CHECK(too_fast.out.find("--cracking-factor") != std::string::npos);
+  const std::pair<std::string, std::string> refused[] = {
+      {suite + " --force --platen-velocity 0.025", "platen_velocity_m_s"},  // another rate
+      // another specimen size (issue 14's probe, item 6: the header claimed the new size)
+      {resized_suite + " --force", "kept run used 4 x 10 mm, this suite 4 x 12 mm"},
+      {suite + " --force --stop-strain-share 0", "kept run used 0.2, this suite 0"},  // another post-peak rule
+      {suite + " --force --cracking-factor 4", "cracking_factor"},  // a cracking cap (the kept ones had none)
+      {suite + " --force --cracking-factor 9", "--cracking-factor"},
+  };
+  for (const auto& [args, message] : refused) {
+    const auto rerun = gbmlab(args);
+    INFO(args);
+    CHECK(rerun.code == 1);
+    CHECK(rerun.out.find(message) != std::string::npos);
+  }
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 2);
   // Every dem command prints JSON on request: here the suite's rows.
