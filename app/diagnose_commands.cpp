@@ -9,6 +9,7 @@
 #include "app/options.hpp"
 #include "dem_diagnosis/dem_gbm.hpp"
 #include "ensemble/runner.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/json_text.hpp"
 #include "common/output_files.hpp"
@@ -208,7 +209,7 @@ void run_trials(const TrialsOptions& o) {
       "switched on at a value the workflow is not told (or none). Rows: the hidden effect; columns: the first effect the "
       "workflow named. False alarm: an effect named on data with none.\n",
       o.seeds, o.alpha);
-  std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z,set_aside,outlier_found\n";
+  std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z,size_lrt,test_power,set_aside,outlier_found\n";
   nlohmann::json variants = nlohmann::json::array();
   for (const auto& v : chosen) {
     const auto s = rockmass::run_hidden_effect_trials(o.seeds, diagnose_def(o.alpha, {}), v);
@@ -220,16 +221,22 @@ void run_trials(const TrialsOptions& o) {
                       v.name, variant_text(v), alarms, none, none ? 100.0 * alarms / none : 0.0, with_aside, s.outcomes.size(),
                       v.outlier ? fmt::format(", the planted one in {}", found) : "", rockmass::confusion_markdown(s));
     if (v.wide_effects)
-      md += "\nNamed right against the hidden effect's size in units of its standard error:\n\n" + rockmass::power_markdown(s);
+      md += "\nNamed right against the hidden effect's size in units of its standard error:\n\n" + rockmass::power_markdown(s) +
+            "\nThe same against the effect's size as the workflow's test sees it (the square root of the chi-square by which "
+            "the null misses the file's noise-free twin at its rows' true sd), beside the power of that test (F or "
+            "chi-square, its degrees of freedom, alpha / candidates) at that size:\n\n" + rockmass::test_power_markdown(s);
     nlohmann::json trials = nlohmann::json::array();
     std::map<std::string, unsigned> seed_of;
     for (const auto& t : s.outcomes) {
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", v.name, t.truth, ++seed_of[t.truth], t.named,
-                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, t.estimate, t.std_err, t.size_z, t.set_aside, t.outlier_found ? 1 : 0);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", v.name, t.truth, ++seed_of[t.truth], t.named,
+                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, t.estimate, t.std_err, t.size_z,
+                         csv_number(t.size_lrt), csv_number(t.test_power), t.set_aside, t.outlier_found ? 1 : 0);
       trials.push_back({{"truth", t.truth}, {"seed", seed_of[t.truth]}, {"named", t.named}, {"named_right", t.named_right},
                         {"recovered", t.recovered}, {"value", reports::number_or_null(t.value)},
                         {"estimate", reports::number_or_null(t.estimate)}, {"std_err", reports::number_or_null(t.std_err)},
-                        {"size_z", reports::number_or_null(t.size_z)}, {"set_aside", t.set_aside}, {"outlier_found", t.outlier_found}});
+                        {"size_z", reports::number_or_null(t.size_z)}, {"size_lrt", reports::number_or_null(t.size_lrt)},
+                        {"test_power", reports::number_or_null(t.test_power)}, {"set_aside", t.set_aside},
+                        {"outlier_found", t.outlier_found}});
     }
     variants.push_back({{"variant", v.name}, {"description", variant_text(v)}, {"false_alarms", alarms},
                         {"trials_without_effect", none}, {"trials", trials}});

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
 #include <fmt/format.h>
 
-#include "common/error.hpp"
+#include <boost/math/distributions/non_central_chi_squared.hpp>
+#include <boost/math/distributions/non_central_f.hpp>
 #include <gsl/gsl_cdf.h>
+
+#include "common/error.hpp"
 
 namespace gbmlab::rockmass {
 namespace {
@@ -93,7 +97,7 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   };
   auto row = [&](TestKind kind, double s3, double s1, double sd) {
     auto p = point(kind, s3, s1, sd);
-    if (!variant.sd_in_file) p.sd_MPa.reset();
+    if (!variant.sd_in_file && !variant.noise_free) p.sd_MPa.reset();
     return p;
   };
 
@@ -101,7 +105,9 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   c.intact.file = fmt::format("<synthetic intact, seed {}, {}>", seed, variant.name);
   for (double r : {0.0, 0.05, 0.1, 0.2, 0.3, 0.5})
     for (int k = 0; k < (r == 0 ? variant.ucs_replicates : 1); ++k) {
-      const auto [v, sd] = noisy(sigma1_MPa(intact_rock(sci, mi), r * sci));
+      const double clean_s1 = sigma1_MPa(intact_rock(sci, mi), r * sci);
+      auto [v, sd] = noisy(clean_s1);
+      if (variant.noise_free) v = clean_s1;
       c.intact.points.push_back(row(r == 0 ? TestKind::ucs : TestKind::triaxial, r * sci, v, sd));
     }
   // Rock mass: one tension, UCS and the confined levels, sigma3 up to half sigma_ci.
@@ -130,7 +136,11 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   for (std::size_t k = 0; k < obs.size(); ++k) {
     auto [v, sd] = noisy(clean[k]);
     if (clean[k] > 0) v = std::max(v, 0.2 * clean[k]);  // no lab file holds a strength that noise made vanish
-    if (k == outlier) c.outlier_sigma1_MPa = v = clean[k] + 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);
+    if (k == outlier) {
+      const double off = 6 * sd * (uniform(0, 1) < 0.5 ? -1 : 1);  // drawn either way: the twin's draws stay in step
+      if (!variant.noise_free) c.outlier_sigma1_MPa = v = clean[k] + off;
+    }
+    if (variant.noise_free) v = clean[k];
     if (obs[k].group == "tension") {
       c.measured.points.push_back(row(TestKind::tension, std::min(v, -1e-3), 0, sd));
     } else {
@@ -146,7 +156,20 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   return c;
 }
 
-HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def) {
+double test_power(double lambda, std::size_t extra, double dof, bool estimated, double alpha_per) {
+  namespace bm = boost::math;
+  const double k = static_cast<double>(extra);
+  if (!(lambda >= 0) || extra == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (lambda == 0) return alpha_per;  // the central test at its own level (Boost 1.74's noncentral F gives -0.99 there)
+  if (estimated) {
+    if (!(dof > 0)) return std::numeric_limits<double>::quiet_NaN();
+    return bm::cdf(bm::complement(bm::non_central_f_distribution<double>(k, dof, lambda), gsl_cdf_fdist_Qinv(alpha_per, k, dof)));
+  }
+  return bm::cdf(bm::complement(bm::non_central_chi_squared_distribution<double>(k, lambda), gsl_cdf_chisq_Qinv(alpha_per, k)));
+}
+
+HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def,
+                                           const HiddenEffectCase* noise_free) {
   HiddenEffectOutcome out;
   out.truth = c.effect;
   out.value = c.value;
@@ -177,6 +200,22 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
       if (e.name == c.effect)
         for (const auto& p : e.parameters)
           if (p.name == c.parameter) out.size_z = std::abs(c.value - p.absent) / out.std_err;
+    if (!noise_free) continue;
+    // The twin's null misses it by lambda; the candidate meets it (to the fit's tolerance).
+    fitting::Diagnosis twin;
+    try {
+      twin = diagnose_hb_gsi(noise_free->intact, noise_free->measured, def).diagnosis;
+    } catch (const InputError&) {  // e.g. no GSI matches the twin's UCS: the size stays unknown
+      continue;
+    }
+    for (const auto& t : twin.rounds.front().ranking)
+      if (t.effect == c.effect) {
+        const double lambda = std::max(t.delta_chi2, 0.0);
+        const auto candidates = d.rounds.front().ranking.size();
+        out.size_lrt = std::sqrt(lambda);
+        out.test_power = test_power(lambda, s.extra, static_cast<double>(s.fit.n) - static_cast<double>(s.fit.n_free),
+                                    d.rounds.front().error_model.estimated, def.alpha / static_cast<double>(candidates));
+      }
   }
   return out;
 }
@@ -192,7 +231,13 @@ HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::Diag
     for (unsigned seed = 1; seed <= seeds; ++seed) {
       HiddenEffectOutcome o;
       try {
-        o = run_hidden_effect_case(make_hidden_effect_case(truth, seed, variant), def);
+        std::optional<HiddenEffectCase> twin;  // where the power is tabled: a second diagnosis per trial
+        if (variant.wide_effects && truth != "none") {
+          auto twin_variant = variant;
+          twin_variant.noise_free = true;
+          twin = make_hidden_effect_case(truth, seed, twin_variant);
+        }
+        o = run_hidden_effect_case(make_hidden_effect_case(truth, seed, variant), def, twin ? &*twin : nullptr);
       } catch (const InputError&) {  // a file the workflow refuses (e.g. no GSI matches its UCS): counted as such
         o.truth = truth, o.named = "refused";
       }
@@ -231,26 +276,43 @@ std::string confusion_markdown(const HiddenEffectSummary& s) {
 }  // namespace gbmlab::rockmass
 
 namespace gbmlab::rockmass {
+namespace {
 
-std::string power_markdown(const HiddenEffectSummary& s) {
+// Named right per bin of an effect size (0-1, 1-2, 2-3, 3-5, > 5), each cell beside the mean of
+// `reference` over its trials (a power, as a percentage). Trials without a finite size are left out.
+std::string binned_power(const HiddenEffectSummary& s, const std::string& size_label, const std::string& reference_label,
+                         const std::function<double(const HiddenEffectOutcome&)>& size,
+                         const std::function<double(const HiddenEffectOutcome&)>& reference) {
   const double edges[] = {0, 1, 2, 3, 5, std::numeric_limits<double>::infinity()};
-  const double root_c = gsl_cdf_ugaussian_Qinv(0.5 * s.alpha_per_candidate);  // sqrt of the chi2_1 critical value
-  auto ceiling = [&](double z) { return gsl_cdf_ugaussian_P(z - root_c) + gsl_cdf_ugaussian_P(-z - root_c); };
-  std::string out = "| effect size / its std. error | 0-1 | 1-2 | 2-3 | 3-5 | > 5 |\n|---|---:|---:|---:|---:|---:|\n";
+  std::string out = "| " + size_label + " | 0-1 | 1-2 | 2-3 | 3-5 | > 5 |\n|---|---:|---:|---:|---:|---:|\n";
   for (const auto& truth : s.labels) {
     if (truth == "none") continue;
     out += "| " + truth + " |";
     for (int b = 0; b < 5; ++b) {
       int n = 0, right = 0;
-      double ideal = 0;
-      for (const auto& o : s.outcomes)
-        if (o.truth == truth && std::isfinite(o.size_z) && o.size_z >= edges[b] && o.size_z < edges[b + 1])
-          ++n, right += o.named_right, ideal += ceiling(o.size_z);
-      out += n ? fmt::format(" {}/{} (reference {:.0f} %) |", right, n, 100 * ideal / n) : std::string(" – |");
+      double sum = 0;
+      for (const auto& o : s.outcomes) {
+        const double z = size(o);
+        if (o.truth == truth && std::isfinite(z) && z >= edges[b] && z < edges[b + 1]) ++n, right += o.named_right, sum += reference(o);
+      }
+      out += n ? fmt::format(" {}/{} ({} {:.0f} %) |", right, n, reference_label, 100 * sum / n) : std::string(" – |");
     }
     out += "\n";
   }
   return out;
+}
+
+}  // namespace
+
+std::string power_markdown(const HiddenEffectSummary& s) {
+  const double root_c = gsl_cdf_ugaussian_Qinv(0.5 * s.alpha_per_candidate);  // sqrt of the chi2_1 critical value
+  return binned_power(s, "effect size / its std. error", "reference", [](const auto& o) { return o.size_z; },
+                      [&](const auto& o) { return gsl_cdf_ugaussian_P(o.size_z - root_c) + gsl_cdf_ugaussian_P(-o.size_z - root_c); });
+}
+
+std::string test_power_markdown(const HiddenEffectSummary& s) {
+  return binned_power(s, "effect size (sqrt of the test's noncentrality)", "its test", [](const auto& o) { return o.size_lrt; },
+                      [](const auto& o) { return std::isfinite(o.test_power) ? o.test_power : 0.0; });
 }
 
 }  // namespace gbmlab::rockmass

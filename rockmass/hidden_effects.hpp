@@ -3,6 +3,7 @@
 // made with exactly one effect switched on at a value the workflow is not told (or none), with
 // seeded lab-size noise, to check that the workflow names the right effect and recovers its
 // parameter within its reported uncertainty. The confusion matrix is the evidence.
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -37,6 +38,7 @@ struct TrialVariant {
   fitting::Loss loss = fitting::Loss::squared;  // the loss the diagnosis fits with
   bool wide_effects = false;       // effect sizes from nearly absent to large (the power curve)
   bool true_triaxial = false;      // half the confined rows with sigma2 > sigma3 (always for intermediate_stress)
+  bool noise_free = false;         // the same file without its noise (and outlier), each row stating its sd
 };
 std::vector<TrialVariant> trial_variants();  // every variant the report tables
 
@@ -51,11 +53,25 @@ struct HiddenEffectOutcome {
   double estimate = 0, std_err = 0, value = 0;
   double interval = 0;       // half-width of the 95 % interval, t(0.975, n - p) std_err
   double size_z = 0;         // |value - absent| / std_err: how large the hidden effect was against its own error
+  // How large it was as the workflow's test sees it: the square root of the test's noncentrality,
+  // the chi-square by which the null misses the noise-free twin of the file at its rows' true sd
+  // (= size_z for an effect linear in its parameter and not confounded with the base), and the
+  // power that test (F or chi-square, its dof, alpha / candidates) has at that noncentrality.
+  double size_lrt = std::numeric_limits<double>::quiet_NaN();
+  double test_power = std::numeric_limits<double>::quiet_NaN();
   std::size_t set_aside = 0; // rows the diagnosis set aside as outliers
   bool outlier_found = false;  // the planted outlier among them
 };
 
-HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def = {});
+// noise_free: the file's twin from make_hidden_effect_case with variant.noise_free; sets size_lrt
+// and test_power.
+HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def = {},
+                                           const HiddenEffectCase* noise_free = nullptr);
+
+// P(reject) of a candidate's test at noncentrality lambda and level alpha_per: F(extra, dof) when
+// the error model is estimated, chi-square(extra) when every row gives its sigma (Boost.Math's
+// noncentral distributions). lambda = 0 gives alpha_per.
+double test_power(double lambda, std::size_t extra, double dof, bool estimated, double alpha_per);
 
 struct HiddenEffectSummary {
   std::vector<std::string> labels;                        // "none" then the catalogue
@@ -75,5 +91,9 @@ std::string confusion_markdown(const HiddenEffectSummary& summary);
 // trials. Far below it: the workflow loses power (localisation, a competing effect); above it:
 // the fit's standard errors are conservative.
 std::string power_markdown(const HiddenEffectSummary& summary);
+// The same against size_lrt, beside test_power averaged over the cell: what the workflow's own
+// test can do at that size. Below it: what the AICc rule, the localisation and the competing
+// effects cost.
+std::string test_power_markdown(const HiddenEffectSummary& summary);
 
 }  // namespace gbmlab::rockmass

@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_randist.h>
+
 #include "common/error.hpp"
 #include "rockmass/hidden_effects.hpp"
 
@@ -33,6 +36,47 @@ TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of 
     CHECK(s.named_right.at(label) >= 9);
     CHECK(s.recovered.at(label) >= 9);
   }
+}
+
+TEST_CASE("diagnose: the power of a candidate's test in closed form, and an effect's size from its noise-free twin") {
+  // At no effect a test rejects at its level; chi-square with one dof has the normal closed form.
+  CHECK(test_power(0, 1, 0, false, 0.01) == approx(0.01).epsilon(1e-6));
+  CHECK(test_power(0, 2, 9, true, 0.01) == approx(0.01).epsilon(1e-6));
+  const double c = gsl_cdf_chisq_Qinv(0.01, 1), z = 3;
+  CHECK(test_power(z * z, 1, 0, false, 0.01) ==
+        approx(gsl_cdf_ugaussian_P(z - std::sqrt(c)) + gsl_cdf_ugaussian_P(-z - std::sqrt(c))).epsilon(1e-6));
+  // Noncentral F as its Poisson mixture of beta tails (Johnson, Kotz & Balakrishnan, ch. 30).
+  const double d1 = 2, d2 = 10, lambda = 16, f = gsl_cdf_fdist_Qinv(0.01, d1, d2), x = d1 * f / (d1 * f + d2);
+  double mixture = 0;
+  for (unsigned j = 0; j < 200; ++j) mixture += gsl_ran_poisson_pdf(j, lambda / 2) * gsl_cdf_beta_Q(x, d1 / 2 + j, d2 / 2);
+  CHECK(test_power(lambda, 2, d2, true, 0.01) == approx(mixture).epsilon(1e-6));
+  // Estimating the noise costs power, the less the more rows; two dof less than one at the same size.
+  CHECK(test_power(9, 1, 5, true, 0.01) < test_power(9, 1, 50, true, 0.01));
+  CHECK(test_power(9, 1, 50, true, 0.01) < test_power(9, 1, 0, false, 0.01));
+  CHECK(test_power(9, 2, 0, false, 0.01) < test_power(9, 1, 0, false, 0.01));
+
+  // The twin has the file's rows without their noise, each stating its sd.
+  TrialVariant v;
+  for (const auto& t : trial_variants())
+    if (t.wide_effects) v = t;
+  auto twin_variant = v;
+  twin_variant.noise_free = true;
+  const auto file = make_hidden_effect_case("tension_cutoff", 3, v), twin = make_hidden_effect_case("tension_cutoff", 3, twin_variant);
+  REQUIRE(file.measured.points.size() == twin.measured.points.size());
+  double moved = 0;
+  for (std::size_t k = 0; k < twin.measured.points.size(); ++k) {
+    if (file.measured.points[k].test != TestKind::tension)  // a tension row's strength is its sigma3
+      CHECK(twin.measured.points[k].sigma3_MPa == file.measured.points[k].sigma3_MPa);
+    CHECK(twin.measured.points[k].sd_MPa.has_value());
+    CHECK_FALSE(file.measured.points[k].sd_MPa.has_value());
+    moved += std::abs(twin.measured.points[k].sigma1_MPa - file.measured.points[k].sigma1_MPa);
+  }
+  CHECK(moved > 0);
+  const auto o = run_hidden_effect_case(file, {}, &twin);
+  CHECK(o.size_lrt > 0);
+  CHECK(o.test_power > 0.01);
+  CHECK(o.test_power <= 1);
+  CHECK(std::isnan(run_hidden_effect_case(file).size_lrt));  // without its twin
 }
 
 TEST_CASE("diagnose: data that cannot discriminate, or contradicts itself, is refused") {
