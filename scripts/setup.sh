@@ -9,6 +9,7 @@ packages=(
   build-essential cmake pkg-config  # compiler and build
   libeigen3-dev libgsl-dev libceres-dev  # linear algebra, roots/minimisers, least squares
   libcgal-dev  # grain polygons (dem/)
+  libboost-dev  # Boost.Math's noncentral F and chi-square (the trials' power; CGAL needs it too)
   libfmt-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev  # text, CLI, JSON, TOML configs
   openmpi-bin libopenmpi-dev  # ensembles across machines (mpirun)
   doctest-dev  # tests
