@@ -77,7 +77,7 @@ GrainStructure laguerre_grains(std::vector<double> cx, std::vector<double> cy, s
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
     const auto a = v->info();
     // The clipping order sets the polygon's first vertex and its last bits: take it from the grain
-    // indices, not from CGAL's edge order, which follows its memory layout.
+    // indices, not from CGAL's edge order (an implementation detail; one run in ~30 gave another).
     std::sort(neighbours[a].begin(), neighbours[a].end());
     Polygon poly{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
     for (auto b : neighbours[a]) {
