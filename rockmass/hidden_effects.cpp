@@ -311,8 +311,10 @@ std::string power_markdown(const HiddenEffectSummary& s) {
 }
 
 std::string test_power_markdown(const HiddenEffectSummary& s) {
-  return binned_power(s, "effect size (sqrt of the test's noncentrality)", "its test", [](const auto& o) { return o.size_lrt; },
-                      [](const auto& o) { return std::isfinite(o.test_power) ? o.test_power : 0.0; });
+  // A trial whose test has no power to tell (no residual dof) is left out, not counted at zero.
+  return binned_power(s, "effect size (sqrt of the test's noncentrality)", "its test",
+                      [](const auto& o) { return std::isfinite(o.test_power) ? o.size_lrt : std::numeric_limits<double>::quiet_NaN(); },
+                      [](const auto& o) { return o.test_power; });
 }
 
 }  // namespace gbmlab::rockmass
