@@ -20,6 +20,8 @@
 namespace gbmlab::fitting {
 namespace {
 
+constexpr std::size_t kErrorModelConstants = 2;  // sigma_abs and relative
+
 // Every distinct parameter vector is evaluated once, whichever candidate or thread asks.
 class CachedModel {
 public:
@@ -314,7 +316,8 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
   }
   if (def.candidates.empty())
     for (std::size_t e = 0; e < L.effects.size(); ++e) allowed.insert(e);
-  const std::size_t needed = free_base(L) + largest + 2;
+  const bool estimated = std::any_of(obs.begin(), obs.end(), [](const Observation& o) { return !o.sigma_given; });
+  const std::size_t needed = free_base(L) + largest + 2 + (estimated ? kErrorModelConstants : 0);
   if (obs.size() < needed)
     throw_input_error("", 0, "observations",
                       "{} measurements cannot discriminate between the candidate effects: at least {} are needed",
@@ -325,7 +328,6 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
 
   // The working copy: its sigmas are refined by the error model; predictions never read them.
   std::vector<Observation> work(obs.begin(), obs.end());
-  const bool estimated = std::any_of(work.begin(), work.end(), [](const Observation& o) { return !o.sigma_given; });
   const CachedModel cached(model, work);
   Diagnosis d;
   d.model = model.name();
@@ -392,18 +394,36 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
       CandidateScore s;
       s.effect = L.effects[candidates[c]].name;
       s.fit = fit_active(cached, work, L, with, r.null_fit.values, def, candidates[c]);
+      double null_chi2 = r.null_chi2;
+      if (estimated && !s.fit.residuals.empty()) {
+        // Both models judged in the candidate's error model: the null's, estimated on its own
+        // residuals, takes the effect's misfit in as noise and so hides the effect it would test.
+        std::vector<Observation> alt(work);
+        std::vector<double> e(n);
+        for (std::size_t i = 0; i < n; ++i) e[i] = s.fit.residuals[i] * work[i].sigma;
+        fit_error_model(alt, e, s.fit.n_free, def.loss, def.loss_scale);
+        auto refit = fit_active(cached, alt, L, with, s.fit.values, def);
+        const auto null_alt = fit_active(cached, alt, L, active, r.null_fit.values, def);
+        if (!refit.residuals.empty() && !null_alt.residuals.empty()) {
+          s.fit = std::move(refit);
+          null_chi2 = chi2_of(null_alt);
+        }
+      }
       s.chi2 = chi2_of(s.fit);
       s.extra = s.fit.n_free - k_null;
-      s.delta_chi2 = r.null_chi2 - s.chi2;
+      s.delta_chi2 = null_chi2 - s.chi2;
       if (estimated) {
-        const double dof = static_cast<double>(n) - static_cast<double>(s.fit.n_free);
-        s.F = dof > 0 && s.extra > 0 && s.chi2 > 0 ? (s.delta_chi2 / static_cast<double>(s.extra)) / (s.chi2 / dof) : 0;
-        s.p_value = s.F > 0 ? gsl_cdf_fdist_Q(s.F, static_cast<double>(s.extra), dof) : 1.0;
+        // The residual dof also pay for the error model's two constants, fitted to these very
+        // residuals: without that the test names effects in noise more often than its level
+        // (absolute scatter: 6.2 % of files with no effect against 3.7 %).
+        s.dof = static_cast<double>(n) - static_cast<double>(s.fit.n_free + kErrorModelConstants);
+        s.F = s.dof > 0 && s.extra > 0 && s.chi2 > 0 ? (s.delta_chi2 / static_cast<double>(s.extra)) / (s.chi2 / s.dof) : 0;
+        s.p_value = s.F > 0 ? gsl_cdf_fdist_Q(s.F, static_cast<double>(s.extra), s.dof) : 1.0;
       } else {
         s.p_value = s.delta_chi2 > 0 ? gsl_cdf_chisq_Q(s.delta_chi2, static_cast<double>(s.extra)) : 1.0;
       }
-      s.delta_aicc = aicc_of(s.chi2, s.fit.n_free) - aicc_of(r.null_chi2, k_null);
-      s.delta_bic = bic_of(s.chi2, s.fit.n_free) - bic_of(r.null_chi2, k_null);
+      s.delta_aicc = aicc_of(s.chi2, s.fit.n_free) - aicc_of(null_chi2, k_null);
+      s.delta_bic = bic_of(s.chi2, s.fit.n_free) - bic_of(null_chi2, k_null);
       scores[c] = std::move(s);
     };
     if (def.parallel && candidates.size() > 1) {

@@ -12,10 +12,11 @@
 //  3. fit the null model (the base with its free parameters refitted) and every candidate effect
 //     together with those free base parameters (Ceres, bounds, covariance);
 //  4. score each candidate against the null: with the given sigmas, the chi-square drop and its
-//     likelihood-ratio p-value; with an estimated error model (ErrorModel, refitted on every
-//     null), an F test, whose scale is the candidate's own residual variance; Bonferroni over
-//     the candidates, AICc and BIC; the winner is the significant candidate with the lowest
-//     AICc, or none;
+//     likelihood-ratio p-value; with an estimated error model (ErrorModel), an F test with the
+//     null and the candidate both weighted by the error model refitted on the candidate's
+//     residuals (the null's own takes the effect's misfit in as noise), whose scale is the
+//     candidate's residual variance; Bonferroni over the candidates, AICc and BIC; the winner
+//     is the significant candidate with the lowest AICc, or none;
 //  5. add it and refit, reporting the gap per point before and after;
 //  6. repeat with the remaining candidates until none is significant;
 //  7. test every row against the final model (with the last round's best candidate) refitted
@@ -126,10 +127,11 @@ struct CandidateScore {
   std::string effect;
   FitResult fit;
   double chi2 = 0;
-  double delta_chi2 = 0;     // null - candidate (>= 0 is better)
+  double delta_chi2 = 0;     // null - candidate (>= 0 is better); estimated: in the candidate's error model
   std::size_t extra = 0;     // parameters added
   double p_value = 1;        // known sigmas: likelihood ratio (chi-square, `extra` dof); estimated: F test
   double F = 0;              // the F statistic when the error model is estimated
+  double dof = 0;            // its residual degrees of freedom (the error model's constants paid for)
   double delta_aicc = 0;     // candidate - null (< 0 is better)
   double delta_bic = 0;
   bool significant = false;

@@ -67,9 +67,9 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   const auto& d = r.diagnosis;
   std::string out = "# Diagnosis: the grain-based DEM against the measured data\n\n";
   out += d.added.empty() ? "**No mechanism added: " + d.verdict + "**\n\n"
-                         : fmt::format("**Added {}: RMS gap {} -> {} MPa; confined range {} -> {} MPa (-{:.0f} %).**\n\n",
+                         : fmt::format("**Added {}: RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %).**\n\n",
                                        fmt::join(d.added, ", "), g4(r.gap_before_MPa), g4(r.gap_after_MPa),
-                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), 100 * shrink(r));
+                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), -100 * shrink(r));
   for (const auto& name : d.added)
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";

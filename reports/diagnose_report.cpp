@@ -118,14 +118,14 @@ std::string diagnosis_markdown(const HbGsiDiagnosis& r) {
   const double shrink = r.confined_gap_before_MPa > 0 ? 1 - r.confined_gap_after_MPa / r.confined_gap_before_MPa : 0;
   out += "| gap (RMS of prediction - measurement) | before | after |\n|---|---:|---:|\n";
   out += fmt::format("| all rock-mass rows (MPa) | {} | {} |\n", g4(r.gap_before_MPa), g4(r.gap_after_MPa));
-  out += fmt::format("| confined range, sigma3 > {} MPa, n = {} (MPa) | {} | {} (-{:.0f} %) |\n\n",
+  out += fmt::format("| confined range, sigma3 > {} MPa, n = {} (MPa) | {} | {} ({:+.0f} %) |\n\n",
                      g4(r.confined_threshold_MPa), r.confined_n, g4(r.confined_gap_before_MPa),
-                     g4(r.confined_gap_after_MPa), 100 * shrink);
+                     g4(r.confined_gap_after_MPa), -100 * shrink);
   const auto& em = d.error_model;
   out += em.estimated
              ? fmt::format("Measurement error, estimated with the model (no sigma1_sd_MPa on {} of {} rows): sigma^2 = "
                            "({} MPa)^2 + ({} sigma1)^2, {} replicate group(s); candidates judged by an F test (its scale "
-                           "profiled out).\n\n",
+                           "profiled out), each in the error model refitted with the candidate.\n\n",
                            em.n_estimated, r.observations.size(), g4(em.sigma_abs), g4(em.relative), em.replicate_groups)
              : std::string("Measurement error: every row gives sigma1_sd_MPa; candidates judged by the likelihood ratio.\n\n");
   if (!d.flagged.empty()) {

@@ -56,6 +56,7 @@ nlohmann::json rounds_json(const fitting::Diagnosis& d) {
                          {"extra_parameters", s.extra},
                          {"p_value", number_or_null(s.p_value)},
                          {"F", s.F > 0 ? json(s.F) : json(nullptr)},
+                         {"F_residual_dof", s.F > 0 ? json(s.dof) : json(nullptr)},
                          {"delta_aicc", number_or_null(s.delta_aicc)},
                          {"delta_bic", number_or_null(s.delta_bic)},
                          {"significant", s.significant},

@@ -213,8 +213,8 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
         const double lambda = std::max(t.delta_chi2, 0.0);
         const auto candidates = d.rounds.front().ranking.size();
         out.size_lrt = std::sqrt(lambda);
-        out.test_power = test_power(lambda, s.extra, static_cast<double>(s.fit.n) - static_cast<double>(s.fit.n_free),
-                                    d.rounds.front().error_model.estimated, def.alpha / static_cast<double>(candidates));
+        out.test_power = test_power(lambda, s.extra, s.dof, d.rounds.front().error_model.estimated,
+                                    def.alpha / static_cast<double>(candidates));
       }
   }
   return out;

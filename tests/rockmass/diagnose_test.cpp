@@ -38,6 +38,27 @@ TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of 
   }
 }
 
+TEST_CASE("diagnose: with its error model estimated, the workflow keeps the power of its own test") {
+  // Effect sizes from nearly absent to large; the expected count is the sum of each trial's test
+  // power at its noncentrality (an F test that knows the error model's shape). Judging the null
+  // in its own error model kept 84 % of it on these trials, the candidate's error model 90 %.
+  TrialVariant v;
+  for (const auto& t : trial_variants())
+    if (t.wide_effects) v = t;
+  const auto s = run_hidden_effect_trials(20, {}, v);
+  double expected = 0;
+  int named = 0;
+  for (const auto& o : s.outcomes) {
+    if (o.truth == "none" || std::isnan(o.test_power)) continue;
+    expected += o.test_power;
+    named += o.named_right;
+  }
+  CAPTURE(expected);
+  CHECK(expected > 50);  // enough trials with power for the count to mean something
+  CHECK(named >= 0.87 * expected);
+  CHECK(s.named_right.at("none") == s.trials.at("none"));
+}
+
 TEST_CASE("diagnose: the power of a candidate's test in closed form, and an effect's size from its noise-free twin") {
   // At no effect a test rejects at its level; chi-square with one dof has the normal closed form.
   CHECK(test_power(0, 1, 0, false, 0.01) == approx(0.01).epsilon(1e-6));
