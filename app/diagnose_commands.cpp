@@ -129,7 +129,7 @@ struct TrialsOptions {
   double alpha = 0.05;
   bool force = false, as_json = false;
   DemOptions dem;
-  std::vector<std::string> effects;
+  std::vector<std::string> effects, hidden;
   std::vector<double> sigma3_MPa{0, 5, 10, 20};
 };
 
@@ -182,7 +182,10 @@ std::string variant_text(const rockmass::TrialVariant& v) {
 
 void run_trials(const TrialsOptions& o) {
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
-  if (o.model == "dem-gbm") return run_dem_trials(o);
+  if (o.model == "dem-gbm") {
+    if (!o.hidden.empty()) throw_input_error("", 0, "--hidden", "is for hb-gsi; dem-gbm hides and tries --effects");
+    return run_dem_trials(o);
+  }
   std::vector<rockmass::TrialVariant> chosen;
   const auto all = rockmass::trial_variants();
   for (const auto& name : o.variants) {
@@ -212,13 +215,15 @@ void run_trials(const TrialsOptions& o) {
   std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z,size_lrt,test_power,set_aside,outlier_found\n";
   nlohmann::json variants = nlohmann::json::array();
   for (const auto& v : chosen) {
-    const auto s = rockmass::run_hidden_effect_trials(o.seeds, diagnose_def(o.alpha, {}), v);
+    const auto s = rockmass::run_hidden_effect_trials(o.seeds, diagnose_def(o.alpha, {}), v, o.hidden);
     const int none = s.trials.count("none") ? s.trials.at("none") : 0;
     const int alarms = none - (s.named_right.count("none") ? s.named_right.at("none") : 0);
     const auto with_aside = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.set_aside > 0; });
     const auto found = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.outlier_found; });
-    md += fmt::format("\n## {}\n\n{}. False alarms {}/{} ({:.1f} %). A row set aside as an outlier in {} of {} files{}.\n\n{}",
-                      v.name, variant_text(v), alarms, none, none ? 100.0 * alarms / none : 0.0, with_aside, s.outcomes.size(),
+    md += fmt::format("\n## {}\n\n{}. {}. A row set aside as an outlier in {} of {} files{}.\n\n{}", v.name, variant_text(v),
+                      none ? fmt::format("False alarms {}/{} ({:.1f} %)", alarms, none, 100.0 * alarms / none)
+                           : std::string("No files without an effect"),
+                      with_aside, s.outcomes.size(),
                       v.outlier ? fmt::format(", the planted one in {}", found) : "", rockmass::confusion_markdown(s));
     if (v.wide_effects)
       md += "\nNamed right against the hidden effect's size in units of its standard error:\n\n" + rockmass::power_markdown(s) +
@@ -305,6 +310,8 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_flag("--json", t->as_json, "print every trial as JSON (default: the confusion matrix in Markdown)");
   add_dem_options(tr, t->dem, false);
   tr->add_option("--effects", t->effects, "dem-gbm: the effects to hide and to try (default: the catalogue)")->delimiter(',');
+  tr->add_option("--hidden", t->hidden, "hb-gsi: the hidden effects of the files, none among them (default: none and all)")
+      ->delimiter(',');
   tr->add_option("--sigma3-MPa", t->sigma3_MPa, "dem-gbm: the confinements of every trial file (0: UCS; tension always)")
       ->delimiter(',')
       ->capture_default_str();

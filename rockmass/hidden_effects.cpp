@@ -220,14 +220,19 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
   return out;
 }
 
-HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& given, const TrialVariant& variant) {
+HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& given, const TrialVariant& variant,
+                                             const std::vector<std::string>& hidden) {
   auto def = given;
   if (variant.loss != fitting::Loss::squared) def.loss = variant.loss;
   HiddenEffectSummary s;
   s.labels = {"none"};
   for (const auto& e : HbGsiModel(100, 10, 70).effects()) s.labels.push_back(e.name);
   s.alpha_per_candidate = def.alpha / static_cast<double>(s.labels.size() - 1);
-  for (const auto& truth : s.labels)
+  for (const auto& name : hidden)
+    if (std::find(s.labels.begin(), s.labels.end(), name) == s.labels.end())
+      throw_input_error("", 0, "hidden", "unknown effect '{}' ({})", name, fmt::join(s.labels, ", "));
+  for (const auto& truth : s.labels) {
+    if (!hidden.empty() && std::find(hidden.begin(), hidden.end(), truth) == hidden.end()) continue;
     for (unsigned seed = 1; seed <= seeds; ++seed) {
       HiddenEffectOutcome o;
       try {
@@ -247,6 +252,7 @@ HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::Diag
       s.recovered[truth] += o.recovered;
       s.outcomes.push_back(o);
     }
+  }
   return s;
 }
 
@@ -263,11 +269,12 @@ std::string confusion_markdown(const HiddenEffectSummary& s) {
   for (std::size_t k = 0; k < columns.size(); ++k) out += "---:|";
   out += "---:|---:|\n";
   for (const auto& truth : s.labels) {
+    if (!s.trials.count(truth)) continue;
     out += "| " + truth + " |";
-    const auto& row = s.confusion.count(truth) ? s.confusion.at(truth) : std::map<std::string, int>{};
+    const auto& row = s.confusion.at(truth);
     for (const auto& named : columns) out += fmt::format(" {} |", row.count(named) ? row.at(named) : 0);
-    const int n = s.trials.count(truth) ? s.trials.at(truth) : 0;
-    out += fmt::format(" {}/{} | {} |\n", s.named_right.count(truth) ? s.named_right.at(truth) : 0, n,
+    const int n = s.trials.at(truth);
+    out += fmt::format(" {}/{} | {} |\n", s.named_right.at(truth), n,
                        truth == "none" ? std::string("–") : fmt::format("{}/{}", s.recovered.at(truth), n));
   }
   return out;
@@ -286,7 +293,7 @@ std::string binned_power(const HiddenEffectSummary& s, const std::string& size_l
   const double edges[] = {0, 1, 2, 3, 5, std::numeric_limits<double>::infinity()};
   std::string out = "| " + size_label + " | 0-1 | 1-2 | 2-3 | 3-5 | > 5 |\n|---|---:|---:|---:|---:|---:|\n";
   for (const auto& truth : s.labels) {
-    if (truth == "none") continue;
+    if (truth == "none" || !s.trials.count(truth)) continue;
     out += "| " + truth + " |";
     for (int b = 0; b < 5; ++b) {
       int n = 0, right = 0;

@@ -81,8 +81,12 @@ struct HiddenEffectSummary {
   double alpha_per_candidate = 0;  // the level each candidate's test is held to (alpha / candidates)
 };
 
+// `seeds` trial files per hidden effect: "none" and every effect of the catalogue, or only those
+// in `hidden` (e.g. {"none"} to measure false alarms on many files); an unknown name is an
+// InputError. Every effect of the catalogue is a candidate either way.
 HiddenEffectSummary run_hidden_effect_trials(unsigned seeds, const fitting::DiagnoseDef& def = {},
-                                             const TrialVariant& variant = {});
+                                             const TrialVariant& variant = {}, const std::vector<std::string>& hidden = {});
+// One row per hidden effect that was run.
 std::string confusion_markdown(const HiddenEffectSummary& summary);
 // Named right against the effect's size in units of its standard error (bins 0-1, 1-2, 2-3, 3-5, > 5),
 // each cell beside a reference: the power a one-degree-of-freedom chi-square test at

@@ -38,6 +38,23 @@ TEST_CASE("diagnose: hidden effects are named and recovered in at least 90 % of 
   }
 }
 
+TEST_CASE("diagnose: trials of chosen hidden effects run those only, the same files as in the full run") {
+  const auto all = run_hidden_effect_trials(3);
+  const auto some = run_hidden_effect_trials(3, {}, {}, {"none", "curvature"});
+  CHECK(some.trials.size() == 2);
+  CHECK(some.trials.at("none") == 3);
+  CHECK(some.outcomes.size() == 6);
+  for (const auto& o : some.outcomes) {
+    CAPTURE(o.truth);
+    CHECK((o.truth == "none" || o.truth == "curvature"));
+  }
+  CHECK(some.confusion.at("curvature") == all.confusion.at("curvature"));
+  const auto md = confusion_markdown(some);
+  CHECK(md.find("\n| curvature |") != std::string::npos);  // the rows; the columns stay the catalogue
+  CHECK(md.find("\n| interlock |") == std::string::npos);
+  CHECK_THROWS_AS(run_hidden_effect_trials(1, {}, {}, {"no_such_effect"}), gbmlab::InputError);
+}
+
 TEST_CASE("diagnose: with its error model estimated, the workflow keeps the power of its own test") {
   // Effect sizes from nearly absent to large; the expected count is the sum of each trial's test
   // power at its noncentrality (an F test that knows the error model's shape). Judging the null
