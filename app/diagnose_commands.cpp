@@ -216,13 +216,17 @@ void run_trials(const TrialsOptions& o) {
   nlohmann::json variants = nlohmann::json::array();
   for (const auto& v : chosen) {
     const auto s = rockmass::run_hidden_effect_trials(o.seeds, diagnose_def(o.alpha, {}), v, o.hidden);
-    const int none = s.trials.count("none") ? s.trials.at("none") : 0;
-    const int alarms = none - (s.named_right.count("none") ? s.named_right.at("none") : 0);
+    // A file the workflow refuses is neither an alarm nor a file diagnosed.
+    int none = 0, refused = 0, alarms = 0;
+    for (const auto& t : s.outcomes)
+      if (t.truth == "none" && t.named == "refused") ++refused;
+      else if (t.truth == "none") ++none, alarms += t.named != "none";
     const auto with_aside = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.set_aside > 0; });
     const auto found = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.outlier_found; });
     md += fmt::format("\n## {}\n\n{}. {}. A row set aside as an outlier in {} of {} files{}.\n\n{}", v.name, variant_text(v),
-                      none ? fmt::format("False alarms {}/{} ({:.1f} %)", alarms, none, 100.0 * alarms / none)
-                           : std::string("No files without an effect"),
+                      none ? fmt::format("False alarms {}/{} ({:.1f} %){}", alarms, none, 100.0 * alarms / none,
+                                         refused ? fmt::format(", {} refused", refused) : "")
+                           : std::string("No files without an effect diagnosed"),
                       with_aside, s.outcomes.size(),
                       v.outlier ? fmt::format(", the planted one in {}", found) : "", rockmass::confusion_markdown(s));
     if (v.wide_effects)
@@ -244,7 +248,7 @@ void run_trials(const TrialsOptions& o) {
                         {"outlier_found", t.outlier_found}});
     }
     variants.push_back({{"variant", v.name}, {"description", variant_text(v)}, {"false_alarms", alarms},
-                        {"trials_without_effect", none}, {"trials", trials}});
+                        {"trials_without_effect", none}, {"refused_without_effect", refused}, {"trials", trials}});
   }
   print(o.as_json ? gbmlab::json_text(nlohmann::json{{"model", o.model}, {"seeds", o.seeds}, {"alpha", o.alpha}, {"variants", variants}}) : md);
   if (o.out.empty()) return;

@@ -136,6 +136,26 @@ TEST_CASE("cli: diagnose names the effects as JSON, and refuses unknown models a
   CHECK(only["ranking"].size() == 1);
 }
 
+TEST_CASE("cli: diagnose-trials --hidden none counts false alarms over the files it diagnosed, not those it refused") {
+  // The mix variant's replicate rows are sometimes too far apart for the workflow to accept.
+  const auto r = gbmlab("diagnose-trials --variants mix --hidden none --seeds 12 --json");
+  REQUIRE(r.code == 0);
+  const auto v = nlohmann::json::parse(r.out)["variants"].at(0);
+  int refused = 0, alarms = 0;
+  for (const auto& t : v["trials"]) {
+    CHECK(t["truth"] == "none");
+    refused += t["named"] == "refused";
+    alarms += t["named"] != "refused" && t["named"] != "none";
+  }
+  CHECK(refused > 0);  // else this test does not test the count
+  CHECK(v["refused_without_effect"].get<int>() == refused);
+  CHECK(v["trials_without_effect"].get<int>() == 12 - refused);
+  CHECK(v["false_alarms"].get<int>() == alarms);
+  const auto dem = gbmlab("diagnose-trials --model dem-gbm --hidden none");
+  CHECK(dem.code == 1);
+  CHECK(dem.out.find("--hidden: is for hb-gsi") != std::string::npos);
+}
+
 TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {
   const auto dir = scratch("cli_dem_gbm_refusals");
   const std::string base = "diagnose --model dem-gbm --material " GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml --out " +
