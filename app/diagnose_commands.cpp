@@ -229,7 +229,7 @@ void run_trials(const TrialsOptions& o) {
                            : std::string("No files without an effect diagnosed"),
                       with_aside, s.outcomes.size(),
                       v.outlier ? fmt::format(", the planted one in {}", found) : "", rockmass::confusion_markdown(s));
-    if (v.wide_effects)
+    if (v.wide_effects && s.outcomes.size() > static_cast<std::size_t>(none + refused))  // some files with an effect
       md += "\nNamed right against the hidden effect's size in units of its standard error:\n\n" + rockmass::power_markdown(s) +
             "\nThe same against the effect's size as the workflow's test sees it (the square root of the chi-square by which "
             "the null misses the file's noise-free twin at its rows' true sd), beside the power of that test (F or "
