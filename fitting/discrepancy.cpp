@@ -338,12 +338,18 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
 
   // A null fit, and with an estimated error model: its error model, then the null again with the
   // new sigmas, until they settle (a few passes: the weights move the fit only a little).
+  // The error model of a fit's residuals (normalised by the rows' sigmas), written into the rows.
+  auto refit_error_model = [&](std::vector<Observation>& rows, const FitResult& fit) {
+    std::vector<double> e(n);
+    for (std::size_t i = 0; i < n; ++i) e[i] = fit.residuals[i] * rows[i].sigma;
+    return fit_error_model(rows, e, fit.n_free, def.loss, def.loss_scale);
+  };
   auto fit_null = [&](const std::set<std::size_t>& active, const std::vector<double>& from, ErrorModel& em) {
     auto fit = fit_active(cached, work, L, active, from, def);
     for (int pass = 0; estimated && pass < 4 && !fit.residuals.empty(); ++pass) {
-      std::vector<double> e(n), before(n);
-      for (std::size_t i = 0; i < n; ++i) e[i] = fit.residuals[i] * work[i].sigma, before[i] = work[i].sigma;
-      em = fit_error_model(work, e, fit.n_free, def.loss, def.loss_scale);
+      std::vector<double> before(n);
+      for (std::size_t i = 0; i < n; ++i) before[i] = work[i].sigma;
+      em = refit_error_model(work, fit);
       fit = fit_active(cached, work, L, active, fit.values, def);
       double change = 0;
       for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(work[i].sigma / before[i] - 1));
@@ -399,9 +405,7 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
         // Both models judged in the candidate's error model: the null's, estimated on its own
         // residuals, takes the effect's misfit in as noise and so hides the effect it would test.
         std::vector<Observation> alt(work);
-        std::vector<double> e(n);
-        for (std::size_t i = 0; i < n; ++i) e[i] = s.fit.residuals[i] * work[i].sigma;
-        fit_error_model(alt, e, s.fit.n_free, def.loss, def.loss_scale);
+        refit_error_model(alt, s.fit);
         auto refit = fit_active(cached, alt, L, with, s.fit.values, def);
         const auto null_alt = fit_active(cached, alt, L, active, r.null_fit.values, def);
         if (!refit.residuals.empty() && !null_alt.residuals.empty()) {
