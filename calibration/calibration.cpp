@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/gnuplot_preamble.hpp"
 #include "common/json_text.hpp"
 #include "common/output_files.hpp"
@@ -179,13 +180,34 @@ void say(const CalibrationDef& def, const std::string& line) {
 
 // The specimens: one per seed, made with the starting material (the free keys are contact and
 // bond properties: the same packing and grains serve every point, as common random numbers).
+// A kept specimen or test of another size or seed than this run asks for (the same --out reused
+// with another --size-mm) is refused: reused, it would mix specimens into one response unseen.
+void check_kept_size(const fs::path& file, const char* width_key, const char* height_key, double W, double H, unsigned seed) {
+  double w = 0, h = 0;
+  unsigned s = 0;
+  try {
+    const auto j = json::parse(read_file(file));
+    w = j.at(width_key).get<double>(), h = j.at(height_key).get<double>(), s = j.at("seed").get<unsigned>();
+  } catch (const json::exception& e) {
+    throw_input_error(file.string(), 0, width_key, "a kept file this run cannot read: {}", e.what());
+  }
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(b); };
+  if (!same(w, W) || !same(h, H) || s != seed)
+    throw_input_error(file.string(), 0, width_key,
+                      "kept from a {:g} x {:g} mm specimen of seed {}; this run asks for {:g} x {:g} mm, seed {}: use another --out", w * 1e3,
+                      h * 1e3, s, W * 1e3, H * 1e3, seed);
+}
+
 void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned first_seed, unsigned n, double W, double H,
                     const std::vector<std::string>& overrides) {
   std::vector<ensemble::Job> jobs;
   const auto m = dem::load_material(def.material, overrides);
   for (unsigned s = first_seed; s < first_seed + n; ++s) {
     const auto folder = dir / fmt::format("seed{}", s);
-    if (fs::exists(folder / "specimen.json") && fs::exists(folder / "bonds.csv") && fs::exists(folder / "grain_polygons.csv")) continue;
+    if (fs::exists(folder / "specimen.json") && fs::exists(folder / "bonds.csv") && fs::exists(folder / "grain_polygons.csv")) {
+      check_kept_size(folder / "specimen.json", "width_m", "height_m", W, H, s);
+      continue;
+    }
     jobs.push_back({fmt::format("specimen seed {}", s), [=, &def] {
                       dem::SpecimenDef sd;
                       sd.width = W, sd.height = H, sd.seed = s, sd.stop = def.stop;
@@ -219,7 +241,10 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
   const auto need = tests_for(def.targets);
   const bool per_point = std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
   auto point_dir = [&](std::size_t p) {
-    return def.out / "evaluations" / fmt::format("{}{:03}", kind == "confirm" ? "confirm" : "e", first_index + p);
+    // A confirmation may be rerun at another size into the same --out: its folder names the size.
+    return def.out / "evaluations" /
+           (kind == "confirm" ? fmt::format("confirm{:03}_{:g}x{:g}mm", first_index + p, W * 1e3, H * 1e3)
+                              : fmt::format("e{:03}", first_index + p));
   };
   auto specimens_of = [&](std::size_t p) { return per_point ? point_dir(p) / "specimens" : specimens; };
   if (per_point)  // the grains differ from point to point; the seeds (packings) stay common
@@ -238,6 +263,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
     for (unsigned s = first_seed; s < first_seed + n_seeds; ++s)
       for (std::size_t t = 0; t < need.size(); ++t) {
         const auto dir = point_dir(p) / fmt::format("seed{}", s) / need[t].name;
+        if (fs::exists(dir / "summary.json")) check_kept_size(dir / "summary.json", "specimen_width_m", "specimen_height_m", W, H, s);
         members.push_back({p, s, t, dir});
         const auto o = assignments(def, points[p]);
         const auto specimen_dir = specimens_of(p) / fmt::format("seed{}", s);

@@ -18,7 +18,10 @@
 //
 // Every test of every evaluation is a folder with its summary.json (written last, atomically):
 // an interrupted calibration rerun with the same command recomputes the same points and keeps
-// every finished test. Tests run through the ensemble runner (cores here, ranks under mpirun).
+// every finished test. A kept specimen or test of another size or seed is refused (InputError),
+// never mixed in; the confirmation's folder names its size, so it may be rerun at another
+// (--confirm-size-mm) into the same output. Tests run through the ensemble runner (cores here,
+// ranks under mpirun).
 #include <atomic>
 #include <filesystem>
 #include <functional>

@@ -107,3 +107,24 @@ TEST_CASE("calibration: a confined test still rising at the strain limit is a fa
   CHECK_FALSE(e[0].ok);
   CHECK(e[0].error.find("no peak before the strain limit") != std::string::npos);
 }
+
+TEST_CASE("calibration: specimens and tests kept from another specimen size are refused, not mixed in") {
+  CalibrationDef def;
+  def.material = kIntact;
+  def.free = {parse_free_key("smooth_joint.c_b_Pa=2e7:1.5e8", kIntact, {})};
+  def.targets = {{"UCS_MPa", 70, 3.5}};
+  def.width = 3e-3, def.height = 6e-3;
+  def.out = scratch("calibration_kept_size");
+  const auto first = evaluate_points(def, {{5e7}}, 0, "e", 1, 1);
+  REQUIRE(first.size() == 1);
+  REQUIRE(first[0].ok);
+  CHECK(evaluate_points(def, {{5e7}}, 0, "e", 1, 1)[0].responses.at("UCS_MPa") == first[0].responses.at("UCS_MPa"));  // kept
+
+  auto other = def;
+  other.width = 4e-3, other.height = 8e-3;
+  CHECK(error_of([&] { evaluate_points(other, {{5e7}}, 0, "e", 1, 1); })
+            .find("specimen.json: width_m: kept from a 3 x 6 mm specimen of seed 1; this run asks for 4 x 8 mm, seed 1") != std::string::npos);
+  std::filesystem::remove_all(def.out / "specimens");  // new specimens, the old test still there
+  CHECK(error_of([&] { evaluate_points(other, {{5e7}}, 0, "e", 1, 1); })
+            .find("summary.json: specimen_width_m: kept from a 3 x 6 mm specimen") != std::string::npos);
+}
