@@ -208,10 +208,10 @@ void run_trials(const TrialsOptions& o) {
     out.check_writable();
   }
   std::string md = fmt::format(
-      "# Hidden-effect trials: {} seeds per effect and variant, alpha = {}\n\nSynthetic rock-mass data with one effect "
+      "# Hidden-effect trials: {} seeds per {} and variant, alpha = {}\n\nSynthetic rock-mass data with one effect "
       "switched on at a value the workflow is not told (or none). Rows: the hidden effect; columns: the first effect the "
       "workflow named. False alarm: an effect named on data with none.\n",
-      o.seeds, o.alpha);
+      o.seeds, o.hidden.empty() ? std::string("effect") : fmt::format("hidden effect ({})", fmt::join(o.hidden, ", ")), o.alpha);
   std::string csv = "variant,truth,seed,named,named_right,recovered,value,estimate,std_err,size_z,size_lrt,test_power,set_aside,outlier_found\n";
   nlohmann::json variants = nlohmann::json::array();
   for (const auto& v : chosen) {
