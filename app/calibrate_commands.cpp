@@ -39,6 +39,7 @@ calibration::Calibration run_step(const CalibrateOptions& o, std::size_t k, cons
   td.max_confinements = o.max_confinements;
   const auto p = step.empty() ? std::optional<calibration::Step>() : calibration::preset(step);
   td.confined = o.no_confined ? false : o.confined ? true : p ? p->confined : true;
+  if (p) td.relative_tolerance = p->relative_tolerance, td.modulus_is_target = p->modulus_is_target;
   for (const auto& e : o.extra_targets) {
     const auto eq = e.find('=');
     const auto v = eq == std::string::npos ? std::nullopt : parse_finite(e.substr(eq + 1));
@@ -55,7 +56,9 @@ calibration::Calibration run_step(const CalibrateOptions& o, std::size_t k, cons
   def.stop = stop;
   def.log = [](const std::string& line) { fmt::print(stderr, "gbmlab calibrate: {}\n", line); };
   std::vector<std::string> names;
-  for (const auto& t : def.targets) names.push_back(fmt::format("{} = {:.4g} ± {:.3g}", t.name, t.value, t.tolerance));
+  for (const auto& t : def.targets)
+    names.push_back(t.reported ? fmt::format("{} = {:.4g} (reported)", t.name, t.value)
+                               : fmt::format("{} = {:.4g} ± {:.3g}", t.name, t.value, t.tolerance));
   def.log(fmt::format("{}{}: {} free key(s), targets {}", def.material.string(), step.empty() ? "" : " (step " + step + ")",
                       def.free.size(), fmt::join(names, "; ")));
   return calibration::calibrate(def);

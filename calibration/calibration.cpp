@@ -46,7 +46,7 @@ std::vector<Target> read_targets(const fs::path& file, const TargetDef& def) {
   }
   const auto at = [&](std::size_t line) { return fmt::format("{}:{}", file.string(), line); };
   if (n_ucs) out.push_back({"UCS_MPa", ucs / n_ucs, def.relative_tolerance * ucs / n_ucs, 0, at(line_ucs)});
-  if (n_E) out.push_back({"E_GPa", E / n_E, def.relative_tolerance * E / n_E, 0, at(line_ucs)});
+  if (n_E) out.push_back({"E_GPa", E / n_E, def.relative_tolerance * E / n_E, 0, at(line_ucs), !def.modulus_is_target});
   if (n_st) {
     positive(st / n_st, line_st, "sigma3_MPa");
     out.push_back({"sigma_t_MPa", st / n_st, def.tension_tolerance * st / n_st, 0, at(line_st)});
@@ -127,7 +127,8 @@ Step preset(const std::string& name) {
              "parallel_bond.c_Pa=1e8:6e8", "smooth_joint.sigma_b_Pa=1e6:2e7"},
             true};
   if (name == "granulated")  // boundary keys only, the grains held at the intact result (steps 3-4)
-    return {"granulated", {"smooth_joint.stiffness_factor=0.005:0.2", "smooth_joint.sigma_b_Pa=1e4:1e6", "smooth_joint.c_b_Pa=1e5:5e7"}, false};
+    return {"granulated", {"smooth_joint.stiffness_factor=0.005:0.2", "smooth_joint.sigma_b_Pa=1e4:1e6", "smooth_joint.c_b_Pa=1e5:5e7"}, false,
+            0.10, false};
   throw_input_error("", 0, "--step", "unknown step '{}' (intact or granulated)", name);
 }
 
@@ -330,6 +331,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
       e.responses[t.name] = mean;
       e.spread[t.name] = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0;
       if (!std::isfinite(mean)) e.ok = false, e.error = "a response is not finite";
+      if (t.reported) continue;
       const double z = (mean - t.value) / t.tolerance;
       e.worst = std::max(e.worst, std::abs(z));
       e.objective += z * z;
@@ -361,6 +363,7 @@ struct Surrogates {
   double objective(const CalibrationDef& def, const std::vector<double>& u) const {
     double j = 0;
     for (std::size_t t = 0; t < gp.size(); ++t) {
+      if (def.targets[t].reported) continue;
       const double z = (gp[t].predict(u).first - def.targets[t].value) / def.targets[t].tolerance;
       j += z * z;
     }
@@ -368,7 +371,8 @@ struct Surrogates {
   }
   double uncertainty(const CalibrationDef& def, const std::vector<double>& u) const {
     double s = 0;
-    for (std::size_t t = 0; t < gp.size(); ++t) s += std::pow(gp[t].predict(u).second / def.targets[t].tolerance, 2);
+    for (std::size_t t = 0; t < gp.size(); ++t)
+      if (!def.targets[t].reported) s += std::pow(gp[t].predict(u).second / def.targets[t].tolerance, 2);
     return s;
   }
 };
@@ -412,7 +416,8 @@ std::vector<Evaluation> evaluate_points(const CalibrationDef& def, const std::ve
 
 Calibration calibrate(const CalibrationDef& def) {
   if (def.free.empty()) throw_input_error("", 0, "--free", "no free key (give --free or --step)");
-  if (def.targets.empty()) throw_input_error("", 0, "--targets", "no target");
+  if (std::none_of(def.targets.begin(), def.targets.end(), [](const Target& t) { return !t.reported; }))
+    throw_input_error("", 0, "--targets", "no target to search for{}", def.targets.empty() ? "" : " (every one is reported only)");
   const std::size_t d = def.free.size();
   const std::size_t n0 = def.design ? def.design : std::max<std::size_t>(2 * d + 2, 6);
   if (def.budget < n0)
@@ -493,6 +498,7 @@ Calibration calibrate(const CalibrationDef& def) {
   for (const auto& u : candidates) {
     bool ok = true;
     for (std::size_t t = 0; t < def.targets.size() && ok; ++t) {
+      if (def.targets[t].reported) continue;
       const auto [m, sd] = s.gp[t].predict(u);
       ok = std::abs(m - def.targets[t].value) <= std::hypot(def.targets[t].tolerance, 2 * sd);
     }
@@ -560,7 +566,7 @@ void write_calibration(const Calibration& c) {
   const auto& def = c.def;
   json targets = json::array();
   for (const auto& t : def.targets)
-    targets.push_back({{"name", t.name}, {"value", t.value}, {"tolerance", t.tolerance}, {"source", t.source}});
+    targets.push_back({{"name", t.name}, {"value", t.value}, {"tolerance", t.tolerance}, {"reported_only", t.reported}, {"source", t.source}});
   json free = json::array(), consistent = json::object();
   for (std::size_t k = 0; k < def.free.size(); ++k) {
     free.push_back({{"keys", def.free[k].keys}, {"lower", def.free[k].lower}, {"upper", def.free[k].upper},
@@ -627,7 +633,8 @@ void write_calibration(const Calibration& c) {
                                                  : "; not confirmed on fresh seeds");
   report += "| target | lab | tolerance | search (best) | confirmation |\n|---|---:|---:|---:|---:|\n";
   for (const auto& t : def.targets)
-    report += fmt::format("| {} | {:.4g} | ± {:.3g} | {:.4g} | {} |\n", t.name, t.value, t.tolerance, best.responses.at(t.name),
+    report += fmt::format("| {} | {:.4g} | {} | {:.4g} | {} |\n", t.name, t.value,
+                          t.reported ? std::string("reported") : fmt::format("± {:.3g}", t.tolerance), best.responses.at(t.name),
                           c.confirmation.ok && !c.confirmation.values.empty() ? fmt::format("{:.4g} ± {:.2g}", c.confirmation.responses.at(t.name), c.confirmation.spread.at(t.name)) : "–");
   report += "\n| free key | lower | upper | result | consistent with the targets |\n|---|---:|---:|---:|---|\n";
   for (std::size_t k = 0; k < def.free.size(); ++k)

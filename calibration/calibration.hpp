@@ -42,6 +42,7 @@ struct Target {
   double tolerance = 0;    // met when |simulated - value| <= tolerance
   double sigma3_MPa = 0;   // for sigma1 targets
   std::string source;      // file:line or "--target"
+  bool reported = false;   // measured and reported, not searched for (the granulated E, out of a 2D GBM's reach)
 };
 
 struct TargetDef {
@@ -50,6 +51,7 @@ struct TargetDef {
   std::size_t max_confinements = 3;          // sigma1 targets: at most this many sigma3 levels, spread over the file's
   bool confined = true;                      // include the triaxial rows at all
   std::map<std::string, double> extra;       // nu=0.3, ci_ratio=0.4 (relative_tolerance applies)
+  bool modulus_is_target = true;             // false: E is measured and reported only
 };
 
 // Targets from a lab CSV (the shipped wombeyan files work as they are): tension rows -> sigma_t,
@@ -81,6 +83,8 @@ struct Step {
   std::string name;                 // intact | granulated
   std::vector<std::string> free;    // default free keys
   bool confined = true;             // confined targets by default
+  double relative_tolerance = 0.05; // of UCS, E and sigma1
+  bool modulus_is_target = true;    // granulated: E reported against the lab's, not searched (the step 3)
 };
 Step preset(const std::string& name);
 

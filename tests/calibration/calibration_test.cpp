@@ -8,6 +8,7 @@
 
 #include "calibration/calibration.hpp"
 #include "common/error.hpp"
+#include "tests/approx.hpp"
 #include "tests/input_error_of.hpp"
 #include "dem/lab/lab.hpp"
 #include "dem/lab/specimen.hpp"
@@ -49,6 +50,24 @@ TEST_CASE("calibration: an unknown key, a bound the material refuses, an impossi
   def.budget = 4;  // the design alone needs 6
   def.out = dir / "run";
   CHECK(error_of([&] { calibrate(def); }).find("--budget: 4 evaluations cannot hold the design of 6 points") == 0);
+  auto only_reported = def;
+  only_reported.targets = {{"E_GPa", 1.7, 0.085, 0, "", true}};
+  CHECK(error_of([&] { calibrate(only_reported); }).find("no target to search for (every one is reported only)") != std::string::npos);
+  // The granulated step (the paper's step 3): E reported against the lab's, sigma_t and UCS held to 10 %.
+  std::ofstream(dir / "g.csv") << "test,sigma3_MPa,sigma1_MPa,E_GPa\ntension,-0.03,0,\nucs,0,20,1.7\n";
+  const auto step = preset("granulated");
+  TargetDef gd;
+  gd.relative_tolerance = step.relative_tolerance, gd.modulus_is_target = step.modulus_is_target;
+  const auto g = read_targets(dir / "g.csv", gd);
+  REQUIRE(g.size() == 3);
+  CHECK(g[0].name == "UCS_MPa");
+  CHECK(g[0].tolerance == approx(2.0));
+  CHECK_FALSE(g[0].reported);
+  CHECK(g[1].name == "E_GPa");
+  CHECK(g[1].reported);
+  CHECK(g[2].name == "sigma_t_MPa");
+  CHECK(g[2].tolerance == approx(0.003));
+  CHECK(preset("intact").modulus_is_target);
   CHECK_FALSE(std::filesystem::exists(def.out / "evaluations"));  // refused before any run
 }
 
@@ -112,12 +131,14 @@ TEST_CASE("calibration: specimens and tests kept from another specimen size are 
   CalibrationDef def;
   def.material = kIntact;
   def.free = {parse_free_key("smooth_joint.c_b_Pa=2e7:1.5e8", kIntact, {})};
-  def.targets = {{"UCS_MPa", 70, 3.5}};
+  def.targets = {{"UCS_MPa", 70, 3.5}, {"E_GPa", 1.7, 0.085, 0, "", true}};  // E reported, not searched
   def.width = 3e-3, def.height = 6e-3;
   def.out = scratch("calibration_kept_size");
   const auto first = evaluate_points(def, {{5e7}}, 0, "e", 1, 1);
   REQUIRE(first.size() == 1);
   REQUIRE(first[0].ok);
+  CHECK(first[0].responses.at("E_GPa") > 1);                                                    // measured ...
+  CHECK(first[0].worst == std::abs(first[0].responses.at("UCS_MPa") - 70) / 3.5);               // ... and not searched for
   CHECK(evaluate_points(def, {{5e7}}, 0, "e", 1, 1)[0].responses.at("UCS_MPa") == first[0].responses.at("UCS_MPa"));  // kept
 
   auto other = def;
