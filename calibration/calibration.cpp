@@ -179,8 +179,6 @@ void say(const CalibrationDef& def, const std::string& line) {
   if (def.log) def.log(line);
 }
 
-// The specimens: one per seed, made with the starting material (the free keys are contact and
-// bond properties: the same packing and grains serve every point, as common random numbers).
 // A kept specimen or test of another size or seed than this run asks for (the same --out reused
 // with another --size-mm) is refused: reused, it would mix specimens into one response unseen.
 void check_kept_size(const fs::path& file, const char* width_key, const char* height_key, double W, double H, unsigned seed) {
@@ -199,6 +197,9 @@ void check_kept_size(const fs::path& file, const char* width_key, const char* he
                       h * 1e3, s, W * 1e3, H * 1e3, seed);
 }
 
+// The specimens: one per seed, made with the starting material (the free keys are contact and
+// bond properties: the same packing and grains serve every point, as common random numbers).
+// Genesis reads the contact modulus, so a calibrated E_c run on its own makes other packings.
 void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned first_seed, unsigned n, double W, double H,
                     const std::vector<std::string>& overrides) {
   std::vector<ensemble::Job> jobs;

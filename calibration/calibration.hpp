@@ -42,7 +42,7 @@ struct Target {
   double tolerance = 0;    // met when |simulated - value| <= tolerance
   double sigma3_MPa = 0;   // for sigma1 targets
   std::string source;      // file:line or "--target"
-  bool reported = false;   // measured and reported, not searched for (the granulated E, out of a 2D GBM's reach)
+  bool reported = false;   // measured and reported, not searched for (the granulated E: no search has come near it)
 };
 
 struct TargetDef {
