@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -181,12 +182,12 @@ void say(const CalibrationDef& def, const std::string& line) {
 
 // A kept specimen or test of another size or seed than this run asks for (the same --out reused
 // with another --size-mm) is refused: reused, it would mix specimens into one response unseen.
-void check_kept_size(const fs::path& file, const char* width_key, const char* height_key, double W, double H, unsigned seed) {
+void check_kept_size(const json& kept, const fs::path& file, const char* width_key, const char* height_key, double W, double H,
+                     unsigned seed) {
   double w = 0, h = 0;
   unsigned s = 0;
   try {
-    const auto j = json::parse(read_file(file));
-    w = j.at(width_key).get<double>(), h = j.at(height_key).get<double>(), s = j.at("seed").get<unsigned>();
+    w = kept.at(width_key).get<double>(), h = kept.at(height_key).get<double>(), s = kept.at("seed").get<unsigned>();
   } catch (const json::exception& e) {
     throw_input_error(file.string(), 0, width_key, "a kept file this run cannot read: {}", e.what());
   }
@@ -207,7 +208,14 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
   for (unsigned s = first_seed; s < first_seed + n; ++s) {
     const auto folder = dir / fmt::format("seed{}", s);
     if (fs::exists(folder / "specimen.json") && fs::exists(folder / "bonds.csv") && fs::exists(folder / "grain_polygons.csv")) {
-      check_kept_size(folder / "specimen.json", "width_m", "height_m", W, H, s);
+      const auto file = folder / "specimen.json";
+      json kept;
+      try {
+        kept = json::parse(read_file(file));
+      } catch (const json::exception& e) {
+        throw_input_error(file.string(), 0, "", "a kept specimen this run cannot read: {}", e.what());
+      }
+      check_kept_size(kept, file, "width_m", "height_m", W, H, s);
       continue;
     }
     jobs.push_back({fmt::format("specimen seed {}", s), [=, &def] {
@@ -265,21 +273,23 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
     for (unsigned s = first_seed; s < first_seed + n_seeds; ++s)
       for (std::size_t t = 0; t < need.size(); ++t) {
         const auto dir = point_dir(p) / fmt::format("seed{}", s) / need[t].name;
-        if (fs::exists(dir / "summary.json")) check_kept_size(dir / "summary.json", "specimen_width_m", "specimen_height_m", W, H, s);
+        // A finished test is read once, here: one of another size stops the batch before any run.
+        std::optional<json> kept;
+        if (fs::exists(dir / "summary.json")) {
+          kept = dem::load_lab_summary(dir / "summary.json");
+          check_kept_size(*kept, dir / "summary.json", "specimen_width_m", "specimen_height_m", W, H, s);
+        }
         members.push_back({p, s, t, dir});
         const auto o = assignments(def, points[p]);
         const auto specimen_dir = specimens_of(p) / fmt::format("seed{}", s);
         jobs.push_back({fmt::format("{} {} seed {} {}", kind, first_index + p, s, need[t].name), [=, &def, &need, &n_kept] {
                           const auto m = dem::load_material(def.material, o);
-                          if (fs::exists(dir / "summary.json")) {
-                            auto kept = dem::load_lab_summary(dir / "summary.json");
-                            // Kept when it is this material's and ended by this stop rule (runs from before
-                            // the strain condition may have stopped at a slip drop).
-                            if (kept.value("material", std::string()) == m.file &&
-                                dem::summary_stop_strain_share(kept) == need[t].def.stop_strain_share) {
-                              ++n_kept;
-                              return measured_strength(kept, need[t].def).dump();
-                            }
+                          // Kept when it is this material's and ended by this stop rule (runs from before
+                          // the strain condition may have stopped at a slip drop).
+                          if (kept && kept->value("material", std::string()) == m.file &&
+                              dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share) {
+                            ++n_kept;
+                            return measured_strength(*kept, need[t].def).dump();
                           }
                           const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
