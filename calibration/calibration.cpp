@@ -198,9 +198,14 @@ void check_kept_size(const json& kept, const fs::path& file, const char* width_k
                       h * 1e3, s, W * 1e3, H * 1e3, seed);
 }
 
+// Grain or particle keys free: every point packs its own specimens (on the same seeds).
+bool specimens_per_point(const CalibrationDef& def) {
+  return std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
+}
+
 // The specimens: one per seed, made with the starting material (the free keys are contact and
 // bond properties: the same packing and grains serve every point, as common random numbers).
-// Genesis reads the contact modulus, so a calibrated E_c run on its own makes other packings.
+// Genesis reads contacts.genesis_E_c_Pa (default E_c_Pa): calibrated.toml keeps the starting one.
 void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned first_seed, unsigned n, double W, double H,
                     const std::vector<std::string>& overrides) {
   std::vector<ensemble::Job> jobs;
@@ -249,7 +254,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                                  std::size_t first_index, const std::string& kind, const fs::path& specimens,
                                  unsigned first_seed, unsigned n_seeds, double W, double H) {
   const auto need = tests_for(def.targets);
-  const bool per_point = std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
+  const bool per_point = specimens_per_point(def);
   auto point_dir = [&](std::size_t p) {
     // A confirmation may be rerun at another size into the same --out: its folder names the size.
     return def.out / "evaluations" /
@@ -418,7 +423,7 @@ bool near_any(const std::vector<double>& u, const std::vector<Evaluation>& evals
 std::vector<Evaluation> evaluate_points(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
                                         std::size_t first_index, const std::string& kind, unsigned first_seed,
                                         unsigned n_seeds) {
-  const bool per_point = std::any_of(def.free.begin(), def.free.end(), [](const FreeKey& k) { return k.changes_specimen(); });
+  const bool per_point = specimens_per_point(def);
   if (!per_point) make_specimens(def, def.out / "specimens", first_seed, n_seeds, def.width, def.height, def.overrides);
   return evaluate(def, points, first_index, kind, def.out / "specimens", first_seed, n_seeds, def.width, def.height);
 }
@@ -664,6 +669,12 @@ void write_calibration(const Calibration& c) {
           "plot 'convergence.dat' u 1:2 w p pt 7 t 'evaluation', '' u 1:3 w steps lw 2 t 'best so far', 1 w l dt 2 t 'tolerance'\n");
   auto overrides = def.overrides;
   overrides.insert(overrides.end(), c.overrides.begin(), c.overrides.end());
+  // Shared specimens were packed with the starting material's genesis modulus: the calibrated
+  // material keeps it, or run on its own (E_c calibrated) it would pack other specimens.
+  const bool per_point = specimens_per_point(def);
+  const double packed_with = dem::load_material(def.material, def.overrides).genesis_E_c;
+  if (!per_point && dem::load_material(def.material, overrides).genesis_E_c != packed_with)
+    overrides.push_back(fmt::format("contacts.genesis_E_c_Pa={}", packed_with));
   out.add("calibrated.toml", fmt::format("# Calibrated by gbmlab dem calibrate from {} ({} evaluations{}).\n# Overrides: {}\n", def.material.string(),
                                          c.evaluations.size(), c.confirmed ? ", confirmed on fresh seeds" : "", fmt::join(overrides, ", ")) +
                                  dem::material_toml(def.material, overrides));

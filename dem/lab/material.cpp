@@ -158,8 +158,9 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   if (!(m.R_ratio >= 1)) p.fail("R_ratio", 0, "must be at least 1");
   m.density = p.positive("density_kg_m3", 2700.0);
 
-  const Table c(root, "contacts", label, {"E_c_Pa", "kratio", "mu", "stiffness_convention"});
+  const Table c(root, "contacts", label, {"E_c_Pa", "genesis_E_c_Pa", "kratio", "mu", "stiffness_convention"});
   m.contact.E_c = c.pascals("E_c_Pa", 1e3, 1e13);
+  m.genesis_E_c = c.pascals("genesis_E_c_Pa", 1e3, 1e13, m.contact.E_c);
   m.contact.kratio = c.positive("kratio", 1.0);
   m.contact.mu = c.number("mu", 0.0);
   if (m.contact.mu < 0) c.fail("mu", 0, "must not be negative");

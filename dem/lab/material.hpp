@@ -31,6 +31,9 @@ struct MaterialDef {
   double R_ratio = 1.66;        // R_max / R_min [-]
   double density = 2700;        // [kg/m^3]
   LinearDef contact;            // linear part of every particle contact
+  // The contact modulus the packing is made with (contacts.genesis_E_c_Pa, default E_c_Pa) [Pa]:
+  // a material calibrated on E_c keeps the packings its calibration ran on.
+  double genesis_E_c = 0;
   StiffnessConvention convention = StiffnessConvention::pfc4;
   BondDef bond;                 // parallel bonds inside grains
   double weibull_modulus = 0;   // > 0: each bond's strengths x a Weibull factor of mean 1 (heterogeneous grains) [-]

@@ -45,7 +45,7 @@ Specimen make_specimen(const MaterialDef& m, const SpecimenDef& def,
   s.material_file = m.file;
   PackingDef pack;
   pack.width = def.width, pack.height = def.height, pack.porosity = def.porosity, pack.sigma0 = def.sigma0;
-  pack.E_c = m.contact.E_c, pack.kratio = m.contact.kratio, pack.convention = m.convention, pack.density = m.density;
+  pack.E_c = m.genesis_E_c, pack.kratio = m.contact.kratio, pack.convention = m.convention, pack.density = m.density;
   pack.stop = def.stop;
 
   // Grain disks, then their Laguerre cells.

@@ -111,6 +111,32 @@ TEST_CASE("calibration: synthetic recovery on 4 x 10 mm specimens, three hidden 
   }
 }
 
+TEST_CASE("calibration: a calibrated contact modulus keeps the starting packings, so calibrated.toml run alone rebuilds the search's specimens") {
+  const auto dir = scratch("calibration_genesis");
+  std::ofstream(dir / "targets.csv") << "test,sigma3_MPa,sigma1_MPa,E_GPa\nucs,0,60,80\n";
+  CalibrationDef def;
+  def.material = kIntact;
+  def.free = {parse_free_key("contacts.E_c_Pa+parallel_bond.E_bar_Pa=5e10:1e11", kIntact, {})};
+  def.targets = read_targets(dir / "targets.csv");
+  def.budget = 6, def.width = 3e-3, def.height = 6e-3, def.seeds = 1, def.confirm_seeds = 0;
+  def.out = dir / "run";
+  const auto c = calibrate(def);
+  REQUIRE(c.best);
+  write_calibration(c);
+  const auto calibrated = dem::load_material(def.out / "calibrated.toml");
+  CHECK(calibrated.contact.E_c == approx(c.evaluations[*c.best].values[0]));
+  CHECK(calibrated.genesis_E_c == dem::load_material(kIntact).contact.E_c);
+  dem::SpecimenDef sd;
+  sd.width = def.width, sd.height = def.height, sd.seed = 1;
+  const auto alone = dem::make_specimen(calibrated, sd);
+  const auto searched = dem::load_specimen(def.out / "specimens" / "seed1");
+  REQUIRE(alone.x.size() == searched.x.size());
+  for (std::size_t i = 0; i < alone.x.size(); ++i) {
+    CHECK(alone.x[i] == approx(searched.x[i]));
+    CHECK(alone.r[i] == approx(searched.r[i]));
+  }
+}
+
 TEST_CASE("calibration: a confined test still rising at the strain limit is a failed evaluation, not a strength") {
   // Bonds this strong in shear leave a 35 MPa biaxial specimen elastic up to the strain limit;
   // its "peak" (~1 GPa at 2 % strain) once went into the surrogates as a strength.

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "common/error.hpp"
 #include "dem/lab/lab.hpp"
 #include "dem/lab/specimen.hpp"
@@ -65,6 +67,28 @@ TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a lo
     CHECK(r >= 0.12e-3 * 0.95);
     CHECK(r <= 0.2e-3 * 1.2);
   }
+}
+
+TEST_CASE("genesis: the packing follows contacts.genesis_E_c_Pa (default the contact modulus), so a changed E_c can keep its packings") {
+  const std::string file = GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml";
+  const double E_c = intact().contact.E_c;
+  CHECK(intact().genesis_E_c == E_c);
+  const auto stiffer = fmt::format("contacts.E_c_Pa={}", 1.2 * E_c), kept = fmt::format("contacts.genesis_E_c_Pa={}", E_c);
+  CHECK(load_material(file, {stiffer, kept}).contact.E_c == 1.2 * E_c);
+  SpecimenDef d;
+  d.width = 3e-3, d.height = 6e-3, d.seed = 4;
+  const auto given = make_specimen(intact(), d), held = make_specimen(load_material(file, {stiffer, kept}), d),
+             moved = make_specimen(load_material(file, {stiffer}), d);
+  CHECK(held.x == given.x);
+  CHECK(held.r == given.r);
+  CHECK(moved.x != given.x);  // why the key exists: genesis is dynamic, a stiffer contact packs otherwise
+  bool refused = false;
+  try {
+    load_material(file, {"contacts.genesis_E_c_Pa=-1"});
+  } catch (const gbmlab::InputError& e) {
+    refused = std::string(e.what()).find("contacts.genesis_E_c_Pa") != std::string::npos;
+  }
+  CHECK(refused);
 }
 
 TEST_CASE("grains: two sizes in equal numbers, Laguerre cells tile the box, 2 mm grains hold most of the area") {
