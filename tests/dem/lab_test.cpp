@@ -181,6 +181,20 @@ TEST_CASE("lab: the lateral servo holds sigma3 within 2 % through a biaxial test
   CHECK(r.peak_stress > 0);
 }
 
+TEST_CASE("materials: the shipped calibrated granulated marble keeps the calibrated intact grains, and the intact one its search's packings") {
+  const auto i = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated.toml");
+  const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml");
+  CHECK(g.bond.sigma_c == i.bond.sigma_c);  // the paper's step 3: only the boundaries change
+  CHECK(g.bond.cohesion == i.bond.cohesion);
+  CHECK(g.bond.E_bar == i.bond.E_bar);
+  CHECK(g.contact.E_c == i.contact.E_c);
+  CHECK(g.contact.mu == i.contact.mu);
+  CHECK(g.joint.phi_b_deg == 35.0);
+  CHECK(g.joint.sigma_b < 0.01 * i.joint.sigma_b);  // heat-granulated: boundaries all but broken
+  CHECK(i.contact.E_c != intact().contact.E_c);
+  CHECK(i.genesis_E_c == intact().contact.E_c);     // packed as in the intact search
+}
+
 TEST_CASE("materials: the shipped files differ only in their smooth joints, bad files name the key and line") {
   const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml");
   CHECK(g.joint.stiffness_factor == 0.023);
