@@ -383,6 +383,22 @@ std::map<std::string, double> DemGbmModel::simulate(std::span<const double> para
   return e.front().responses;
 }
 
+std::map<std::string, double> DemGbmModel::confirm(std::span<const double> parameters, const std::string& label) const {
+  const auto& null = subspace({});
+  const auto given = fitting::given_parameters(*this);
+  if (std::equal(given.begin(), given.end(), parameters.begin(), parameters.end())) {
+    const auto& e = null.evaluations.front();
+    if (!e.ok) throw NumericalFailure(fmt::format("the material as given: {}", e.error));
+    return e.responses;
+  }
+  const auto specimens = null.cal.out / "specimens", to = def_.out / "runs" / label / "specimens";
+  if (fs::exists(specimens) && !fs::exists(to)) {
+    fs::create_directories(to.parent_path());
+    fs::copy(specimens, to, fs::copy_options::recursive);
+  }
+  return simulate(parameters, 1, def_.seeds, label);
+}
+
 // ---------------------------------------------------------------- observations and noise
 
 std::vector<fitting::Observation> dem_observations(const rockmass::LabData& measured, std::size_t max_confinements,
@@ -453,6 +469,33 @@ fitting::DiagnoseDef serial(fitting::DiagnoseDef d) {
   return d;
 }
 
+struct Gaps {
+  double before = 0, after = 0, confined_before = 0, confined_after = 0;  // RMS [MPa]
+  double chi2_before = 0, chi2_after = 0;                                  // sum of z^2 [-]
+  std::size_t confined_n = 0;
+};
+
+// RMS of (response - measured) over every row and over the triaxial rows above the threshold, and
+// the sum of squared normalised residuals (what the fits minimise: rows of small noise count).
+Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<double>& before,
+             const std::vector<double>& after, double confined_threshold_MPa) {
+  Gaps g;
+  double b_all = 0, a_all = 0, b_conf = 0, a_conf = 0;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double b = std::pow(before[i] - obs[i].value, 2), a = std::pow(after[i] - obs[i].value, 2);
+    b_all += b, a_all += a;
+    g.chi2_before += b / (obs[i].sigma * obs[i].sigma), g.chi2_after += a / (obs[i].sigma * obs[i].sigma);
+    if (obs[i].group == "triaxial" && obs[i].x > confined_threshold_MPa) b_conf += b, a_conf += a, ++g.confined_n;
+  }
+  if (g.confined_n) {
+    g.confined_before = std::sqrt(b_conf / static_cast<double>(g.confined_n));
+    g.confined_after = std::sqrt(a_conf / static_cast<double>(g.confined_n));
+  }
+  g.before = std::sqrt(b_all / static_cast<double>(obs.size()));
+  g.after = std::sqrt(a_all / static_cast<double>(obs.size()));
+  return g;
+}
+
 std::size_t largest_candidate(const std::vector<DemEffect>& effects) {
   std::size_t k = 0;
   for (const auto& e : effects) k = std::max(k, e.parameters.size());
@@ -485,20 +528,27 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     if (o.group == "ucs") ucs += o.value, ++n_ucs;
   out.ucs_MPa = ucs / static_cast<double>(n_ucs);
   out.confined_threshold_MPa = def.confined_ratio * out.ucs_MPa;
-  double before = 0, after = 0, all_before = 0, all_after = 0;
   const auto& obs = out.observations;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const double b = std::pow(out.diagnosis.base_responses[i] - obs[i].value, 2);
-    const double a = std::pow(out.diagnosis.final_responses[i] - obs[i].value, 2);
-    all_before += b, all_after += a;
-    if (obs[i].group == "triaxial" && obs[i].x > out.confined_threshold_MPa) before += b, after += a, ++out.confined_n;
+  const auto gaps = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa);
+  out.gap_before_MPa = gaps.before, out.gap_after_MPa = gaps.after;
+  out.confined_gap_before_MPa = gaps.confined_before, out.confined_gap_after_MPa = gaps.confined_after;
+  out.confined_n = gaps.confined_n;
+  out.chi2_before = gaps.chi2_before, out.chi2_after = gaps.chi2_after;
+  try {
+    const auto base = model.confirm(fitting::given_parameters(model), "confirm_base");
+    const auto final = model.confirm(out.diagnosis.final_fit.values, "confirm_final");
+    for (const auto& o : obs) {
+      out.dem_base_responses.push_back(base.at(response_name(o)));
+      out.dem_final_responses.push_back(final.at(response_name(o)));
+    }
+    const auto dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa);
+    out.dem_gap_before_MPa = dem.before, out.dem_gap_after_MPa = dem.after;
+    out.dem_confined_gap_before_MPa = dem.confined_before, out.dem_confined_gap_after_MPa = dem.confined_after;
+    out.dem_chi2_before = dem.chi2_before, out.dem_chi2_after = dem.chi2_after;
+  } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
+    out.dem_base_responses.clear(), out.dem_final_responses.clear();
+    out.dem_error = e.what();
   }
-  if (out.confined_n) {
-    out.confined_gap_before_MPa = std::sqrt(before / static_cast<double>(out.confined_n));
-    out.confined_gap_after_MPa = std::sqrt(after / static_cast<double>(out.confined_n));
-  }
-  out.gap_before_MPa = std::sqrt(all_before / static_cast<double>(obs.size()));
-  out.gap_after_MPa = std::sqrt(all_after / static_cast<double>(obs.size()));
   out.dem_points = model.dem_points();
   out.seeds = def.model.seeds;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -117,6 +117,10 @@ public:
   // Runs one point on other seeds (the measured data of a hidden-effect trial, a confirmation).
   std::map<std::string, double> simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
                                          const std::string& label) const;
+  // Runs a fitted point, which the surrogates only predicted, on the model's own seeds and
+  // specimens (common random numbers: its difference from the null design's runs is the point's,
+  // not the packings'). The material as given is the null design's first point: no new run.
+  std::map<std::string, double> confirm(std::span<const double> parameters, const std::string& label) const;
 
 private:
   struct Subspace;
@@ -149,6 +153,13 @@ struct DemDiagnosis {
   double ucs_MPa = 0, confined_threshold_MPa = 0;
   std::size_t confined_n = 0;
   double confined_gap_before_MPa = 0, confined_gap_after_MPa = 0, gap_before_MPa = 0, gap_after_MPa = 0;
+  double chi2_before = 0, chi2_after = 0;  // sum of z^2 over the rows, with the sigmas the tests used
+  // The same gaps run by the DEM: the base as given and the final fit as suites on the model's
+  // seeds (DemGbmModel::confirm). Empty responses and dem_error set when the final point's run failed.
+  std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
+  double dem_confined_gap_before_MPa = 0, dem_confined_gap_after_MPa = 0, dem_gap_before_MPa = 0, dem_gap_after_MPa = 0;
+  double dem_chi2_before = 0, dem_chi2_after = 0;
+  std::string dem_error;
   std::size_t dem_points = 0;
   unsigned seeds = 0;
   double wall_seconds = 0;

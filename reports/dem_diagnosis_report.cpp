@@ -17,9 +17,12 @@ using dem_diagnosis::DemDiagnosis;
 
 std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
 double z(double pred, const fitting::Observation& o) { return (pred - o.value) / o.sigma; }
-double shrink(const DemDiagnosis& d) {
-  return d.confined_gap_before_MPa > 0 ? 1 - d.confined_gap_after_MPa / d.confined_gap_before_MPa : 0;
-}
+double shrink(double before, double after) { return before > 0 ? 1 - after / before : 0; }
+double shrink(const DemDiagnosis& d) { return shrink(d.confined_gap_before_MPa, d.confined_gap_after_MPa); }
+double dem_shrink(const DemDiagnosis& d) { return shrink(d.dem_confined_gap_before_MPa, d.dem_confined_gap_after_MPa); }
+bool confirmed(const DemDiagnosis& d) { return !d.dem_final_responses.empty(); }
+// A confirmed response of row k, NaN where the run failed.
+double dem_at(const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : std::nan(""); }
 
 const dem_diagnosis::DemEffect* effect(const DemDiagnosis& d, const std::string& name) {
   for (const auto& e : d.catalogue)
@@ -46,9 +49,23 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"gap_before", r.gap_before_MPa},
           {"gap_after", r.gap_after_MPa},
           {"gap_units", "MPa (RMS of simulation - measurement over the simulated rows; sigma_t for tension rows)"},
+          {"chi2_before", r.chi2_before},
+          {"chi2_after", r.chi2_after},
           {"confined",
            {{"sigma3_threshold_MPa", r.confined_threshold_MPa}, {"n", r.confined_n}, {"gap_before_MPa", r.confined_gap_before_MPa},
             {"gap_after_MPa", r.confined_gap_after_MPa}, {"shrink_fraction", shrink(r)}}},
+          {"dem_confirmation",
+           confirmed(r) ? json{{"seeds", r.seeds},
+                               {"base_responses", r.dem_base_responses},
+                               {"final_responses", r.dem_final_responses},
+                               {"gap_before_MPa", r.dem_gap_before_MPa},
+                               {"gap_after_MPa", r.dem_gap_after_MPa},
+                               {"confined_gap_before_MPa", r.dem_confined_gap_before_MPa},
+                               {"confined_gap_after_MPa", r.dem_confined_gap_after_MPa},
+                               {"confined_shrink_fraction", dem_shrink(r)},
+                               {"chi2_before", r.dem_chi2_before},
+                               {"chi2_after", r.dem_chi2_after}}
+                        : json{{"error", r.dem_error}}},
           {"rounds", rounds},
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
           {"points", points},
@@ -67,9 +84,13 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   const auto& d = r.diagnosis;
   std::string out = "# Diagnosis: the grain-based DEM against the measured data\n\n";
   out += d.added.empty() ? "**No mechanism added: " + d.verdict + "**\n\n"
-                         : fmt::format("**Added {}: RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %).**\n\n",
-                                       fmt::join(d.added, ", "), g4(r.gap_before_MPa), g4(r.gap_after_MPa),
-                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), -100 * shrink(r));
+                         : fmt::format("**Added {}: sum of z^2 {} -> {}; RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %){}.**\n\n",
+                                       fmt::join(d.added, ", "), g4(r.chi2_before), g4(r.chi2_after), g4(r.gap_before_MPa), g4(r.gap_after_MPa),
+                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), -100 * shrink(r),
+                                       confirmed(r) ? fmt::format("; run by the DEM {} -> {} MPa ({:+.0f} %)",
+                                                                  g4(r.dem_confined_gap_before_MPa),
+                                                                  g4(r.dem_confined_gap_after_MPa), -100 * dem_shrink(r))
+                                                    : std::string());
   for (const auto& name : d.added)
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";
@@ -84,8 +105,22 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     out += fmt::format("Rows not simulated (other confinement levels, true-triaxial rows): lines {}.\n\n", fmt::join(r.not_simulated, ", "));
   out += "| gap (RMS of simulation - measurement) | before | after |\n|---|---:|---:|\n";
   out += fmt::format("| all simulated rows (MPa) | {} | {} |\n", g4(r.gap_before_MPa), g4(r.gap_after_MPa));
-  out += fmt::format("| confined, sigma3 > {} MPa (n = {}) | {} | {} |\n\n", g4(r.confined_threshold_MPa), r.confined_n,
+  out += fmt::format("| confined, sigma3 > {} MPa (n = {}) | {} | {} |\n", g4(r.confined_threshold_MPa), r.confined_n,
                      g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa));
+  out += fmt::format("| sum of z^2 over the rows | {} | {} |\n", g4(r.chi2_before), g4(r.chi2_after));
+  if (confirmed(r)) {
+    out += fmt::format("| run by the DEM: all simulated rows (MPa) | {} | {} |\n", g4(r.dem_gap_before_MPa), g4(r.dem_gap_after_MPa));
+    out += fmt::format("| run by the DEM: confined (MPa) | {} | {} ({:+.0f} %) |\n", g4(r.dem_confined_gap_before_MPa),
+                       g4(r.dem_confined_gap_after_MPa), -100 * dem_shrink(r));
+    out += fmt::format("| run by the DEM: sum of z^2 | {} | {} |\n\n", g4(r.dem_chi2_before), g4(r.dem_chi2_after));
+    out += fmt::format("Before and after: the base as given and the final fit. The first rows are the surrogates' "
+                       "predictions; the \"run by the DEM\" rows are DEM suites at those two points on the model's {} seeds "
+                       "and specimens. z uses each row's sigma below; the RMS gaps in MPa weigh every row alike, so a "
+                       "row of large scatter can grow while the fit closes the gap where the noise is small.\n\n",
+                       r.seeds);
+  } else {
+    out += fmt::format("\nThe final fit could not be run by the DEM: {}\n\n", r.dem_error);
+  }
   out += "## Where the base simulation disagrees (z = (simulation - data) / sigma)\n\n";
   for (const auto& g : d.base_where.groups)
     out += fmt::format("- {}: n = {}, mean z = {:+.2f}, {} beyond |z| > 2\n", g.group, g.n, g.mean_z, g.beyond_noise);
@@ -109,11 +144,13 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     }
     out += "\n";
   }
-  out += "## Per row\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  out += "## Per row\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z | base (DEM) | final (DEM) |\n"
+         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
     const auto& o = r.observations[k];
-    out += fmt::format("| {} | {} | {} | {} | {} | {:+.1f} | {} | {:+.1f} |\n", o.label, g4(o.x), g4(o.value), g4(o.sigma),
-                       g4(d.base_responses[k]), z(d.base_responses[k], o), g4(d.final_responses[k]), z(d.final_responses[k], o));
+    out += fmt::format("| {} | {} | {} | {} | {} | {:+.1f} | {} | {:+.1f} | {} | {} |\n", o.label, g4(o.x), g4(o.value), g4(o.sigma),
+                       g4(d.base_responses[k]), z(d.base_responses[k], o), g4(d.final_responses[k]), z(d.final_responses[k], o),
+                       g4(dem_at(r.dem_base_responses, k)), g4(dem_at(r.dem_final_responses, k)));
   }
   out += fmt::format("\nThe final model as material overrides: `{}`\n", fmt::join(r.final_overrides, "` `"));
   return out;
@@ -128,11 +165,14 @@ std::vector<std::string> dem_diagnosis_report_files(bool with_plot) {
 void add_dem_diagnosis_report(OutputSet& out, const DemDiagnosis& r, bool with_plot) {
   out.add("diagnosis.md", dem_diagnosis_markdown(r));
   out.add("diagnosis.json", gbmlab::json_text(to_json(r)) + "\n");
-  std::string csv = csv_line({"row", "group", "sigma3_MPa", "measured_MPa", "sigma_MPa", "base_MPa", "final_MPa", "line"});
+  std::string csv = csv_line({"row", "group", "sigma3_MPa", "measured_MPa", "sigma_MPa", "base_MPa", "final_MPa", "line",
+                              "base_dem_MPa", "final_dem_MPa"});
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
     const auto& o = r.observations[k];
+    auto dem = [&](const std::vector<double>& v) { return k < v.size() ? csv_number(v[k]) : std::string(); };
     csv += csv_line({o.label, o.group, csv_number(o.x), csv_number(o.value), csv_number(o.sigma),
-                     csv_number(r.diagnosis.base_responses[k]), csv_number(r.diagnosis.final_responses[k]), std::to_string(o.line)});
+                     csv_number(r.diagnosis.base_responses[k]), csv_number(r.diagnosis.final_responses[k]), std::to_string(o.line),
+                     dem(r.dem_base_responses), dem(r.dem_final_responses)});
   }
   out.add("disagreement.csv", csv);
   const std::string added = r.diagnosis.added.empty() ? std::string("nothing added") : fmt::format("{}", fmt::join(r.diagnosis.added, " + "));
@@ -145,8 +185,10 @@ set grid
 set title 'DEM diagnosis: lab data, base simulation and base + {}' noenhanced
 comp(c) = strcol(2) eq "tension" ? NaN : c
 plot 'disagreement.csv' skip 1 using 3:(comp($4)):5 with yerrorbars pt 7 ps 1.2 lc rgb '#333333' title 'lab (± σ used)', \
-     '' skip 1 using 3:(comp($6)) with linespoints pt 4 lw 2 lc rgb '#c0392b' title 'base simulation', \
-     '' skip 1 using 3:(comp($7)) with linespoints pt 6 lw 2 lc rgb '#27ae60' title 'final simulation'
+     '' skip 1 using 3:(comp($6)) with linespoints pt 4 lw 2 lc rgb '#c0392b' title 'base (surrogate)', \
+     '' skip 1 using 3:(comp($7)) with linespoints pt 6 lw 2 lc rgb '#27ae60' title 'final (surrogate)', \
+     '' skip 1 using 3:(comp($9)) with points pt 5 ps 1.3 lc rgb '#c0392b' title 'base, run by the DEM', \
+     '' skip 1 using 3:(comp($10)) with points pt 7 ps 1.3 lc rgb '#27ae60' title 'final, run by the DEM'
 unset output
 )",
                                       added));

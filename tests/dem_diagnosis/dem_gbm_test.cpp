@@ -10,10 +10,13 @@
 #include <filesystem>
 #include <functional>
 
+#include <fmt/format.h>
+
 #include "common/error.hpp"
 #include "tests/input_error_of.hpp"
 #include "dem/lab/material.hpp"
 #include "dem_diagnosis/dem_gbm.hpp"
+#include "rockmass/lab_data.hpp"
 
 using namespace gbmlab;
 using namespace gbmlab::dem_diagnosis;
@@ -125,7 +128,8 @@ TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its abse
   CHECK(r[1].absent == 9);
 }
 
-TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden boundary damage, and nothing where there is none") {
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden boundary damage and nothing where there is none, "
+          "and the diagnosis of the damage trial's data runs its final fit by the DEM, which is nearer the data there") {
   DemTrialsDef t;
   t.model = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction"});
   std::filesystem::remove_all(t.model.out);
@@ -148,4 +152,42 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden bound
   // One round only: no model with both effects was built.
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "boundary_friction+boundary_damage"));
   CHECK(std::filesystem::exists(t.model.out / "runs" / "null" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+
+  // The damage trial's "measured" specimen as a lab file, diagnosed by diagnose_dem_gbm on the
+  // same designs (kept on disk: only the confirmation runs are new).
+  auto md = t.model;
+  md.responses = {{"sigma_t_MPa", 1, 1, 0, ""}, {"UCS_MPa", 1, 1, 0, ""}, {"sigma1_MPa@3", 1, 1, 3, ""}, {"sigma1_MPa@10", 1, 1, 10, ""}};
+  const DemGbmModel model(md);
+  auto hidden = fitting::given_parameters(model);
+  std::size_t at = md.free.size();
+  for (const auto& e : model.catalogue()) {
+    if (e.name == "boundary_damage") hidden[at] = damage.value;
+    at += e.parameters.size();
+  }
+  const auto r = model.simulate(hidden, damage.seed, 1, "trial_boundary_damage_1");  // kept by the trial
+  const auto lab = rockmass::parse_lab_csv(
+      fmt::format("test,sigma3_MPa,sigma1_MPa\ntension,{},0\nucs,0,{}\ntriaxial,3,{}\ntriaxial,10,{}\n", -r.at("sigma_t_MPa"),
+                  r.at("UCS_MPa"), r.at("sigma1_MPa@3"), r.at("sigma1_MPa@10")),
+      "damage trial");
+  DemDiagnoseDef dd;
+  dd.model = t.model;
+  const auto d = diagnose_dem_gbm(lab, dd);
+  REQUIRE(d.diagnosis.added == std::vector<std::string>{"boundary_damage"});
+  REQUIRE(d.dem_error.empty());
+  REQUIRE(d.dem_final_responses.size() == d.observations.size());
+  // The base as given is the null design's first point, not run again; the final fit is run.
+  CHECK(!std::filesystem::exists(t.model.out / "runs" / "confirm_base"));
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "confirm_final" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+  CHECK(d.dem_base_responses.front() == approx(model.confirm(fitting::given_parameters(model), "unused").at("sigma_t_MPa")));
+  // Run by the DEM, the final fit is nearer the data than the base in the fit's own measure (z^2
+  // with each row's noise), and on the row damage acts on: the tensile strength comes down to the
+  // damaged specimen's. (The RMS gap in MPa need not shrink: it is dominated by the confined rows'
+  // seed scatter, which no effect here explains.)
+  CHECK(d.dem_chi2_after < d.dem_chi2_before);
+  REQUIRE(d.observations.front().group == "tension");
+  const double measured_sigma_t = d.observations.front().value;
+  CHECK(std::abs(d.dem_final_responses.front() - measured_sigma_t) < std::abs(d.dem_base_responses.front() - measured_sigma_t));
+  MESSAGE("run by the DEM: sum z^2 ", d.dem_chi2_before, " -> ", d.dem_chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
+          d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem_gap_before_MPa, " -> ", d.dem_gap_after_MPa,
+          " MPa (surrogates ", d.gap_before_MPa, " -> ", d.gap_after_MPa, ")");
 }
