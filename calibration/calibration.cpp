@@ -214,13 +214,7 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
     const auto folder = dir / fmt::format("seed{}", s);
     if (fs::exists(folder / "specimen.json") && fs::exists(folder / "bonds.csv") && fs::exists(folder / "grain_polygons.csv")) {
       const auto file = folder / "specimen.json";
-      json kept;
-      try {
-        kept = json::parse(read_file(file));
-      } catch (const json::exception& e) {
-        throw_input_error(file.string(), 0, "", "a kept specimen this run cannot read: {}", e.what());
-      }
-      check_kept_size(kept, file, "width_m", "height_m", W, H, s);
+      check_kept_size(read_json_file(file, "kept specimen"), file, "width_m", "height_m", W, H, s);
       continue;
     }
     jobs.push_back({fmt::format("specimen seed {}", s), [=, &def] {

@@ -6,8 +6,8 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "common/files.hpp"
 #include "common/gnuplot_preamble.hpp"
+#include "common/json_text.hpp"
 #include "common/units.hpp"
 
 namespace gbmlab::dem {
@@ -93,13 +93,7 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"smooth_joints", c.smooth_joints}};
 }
 
-nlohmann::json load_lab_summary(const std::filesystem::path& file) {
-  try {
-    return nlohmann::json::parse(read_file(file));
-  } catch (const nlohmann::json::exception& e) {
-    throw_input_error(file.string(), 0, "", "not a test summary: {}", e.what());
-  }
-}
+nlohmann::json load_lab_summary(const std::filesystem::path& file) { return read_json_file(file, "test summary"); }
 
 double summary_stop_strain_share(const nlohmann::json& summary) { return summary.value("stop_strain_share", 0.0); }
 
