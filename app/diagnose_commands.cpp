@@ -125,7 +125,7 @@ void run_diagnose(const DiagnoseOptions& o) {
 struct TrialsOptions {
   std::string model = "hb-gsi", out;
   std::vector<std::string> variants{"known-sigma"};
-  unsigned seeds = 10;
+  unsigned seeds = 10, replicates = 1;
   double alpha = 0.05;
   bool force = false, as_json = false;
   DemOptions dem;
@@ -143,6 +143,7 @@ void run_dem_trials(const TrialsOptions& o) {
   td.model = dem_model_def(o.dem, o.effects, o.out, interrupt.flag());
   td.sigma3_MPa = o.sigma3_MPa;
   td.trials = o.seeds;
+  td.replicates = o.replicates;
   td.diagnose = diagnose_def(o.alpha, o.effects);
   td.diagnose.max_rounds = o.dem.rounds;
   const auto trials = dem_diagnosis::run_dem_trials(td);
@@ -150,18 +151,20 @@ void run_dem_trials(const TrialsOptions& o) {
   std::vector<std::string> effects;
   for (const auto& t : trials)
     if (t.truth != "none" && std::find(effects.begin(), effects.end(), t.truth) == effects.end()) effects.push_back(t.truth);
-  std::string csv = "truth,trial_seed,named,named_right,value,estimate,std_err,within_95ci\n";
+  std::string csv = "truth,trial_seed,replicates,named,named_right,value,estimate,std_err,within_95ci\n";
   int alarms = 0, none = 0;
   for (const auto& t : trials) {
-    csv += fmt::format("{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.named, t.named_right ? 1 : 0, t.value, t.estimate, t.std_err,
-                       t.within_ci ? 1 : 0);
-    if (t.truth == "none") ++none, alarms += t.named != "none";
+    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.named, t.named_right ? 1 : 0, t.value,
+                       t.estimate, t.std_err, t.within_ci ? 1 : 0);
+    if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
   }
   const std::string md = fmt::format(
       "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds, "
-      "measured data on seeds 1001+ (one specimen per trial); alpha = {}. Rows: the hidden effect; columns: the first "
-      "effect named. False alarms {}/{}.\n\n{}",
-      o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds, o.alpha, alarms, none, dem_diagnosis::dem_confusion_markdown(trials, effects));
+      "measured data on seeds 1001+ ({} per row of a trial file); alpha = {}. Rows: the hidden effect; columns: "
+      "the first effect named. False alarms {}/{}.\n\n{}",
+      o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds,
+      o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha, alarms, none,
+      dem_diagnosis::dem_confusion_markdown(trials, effects));
   OutputSet out(o.out, o.force);
   out.add("confusion.md", md);
   out.add("trials.csv", csv);
@@ -186,6 +189,7 @@ void run_trials(const TrialsOptions& o) {
     if (!o.hidden.empty()) throw_input_error("", 0, "--hidden", "is for hb-gsi; dem-gbm hides and tries --effects");
     return run_dem_trials(o);
   }
+  if (o.replicates != 1) throw_input_error("", 0, "--replicates", "is for dem-gbm; hb-gsi's replicates come with --variants");
   std::vector<rockmass::TrialVariant> chosen;
   const auto all = rockmass::trial_variants();
   for (const auto& name : o.variants) {
@@ -316,6 +320,8 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_option("--effects", t->effects, "dem-gbm: the effects to hide and to try (default: the catalogue)")->delimiter(',');
   tr->add_option("--hidden", t->hidden, "hb-gsi: the hidden effects of the files, none among them (default: none and all)")
       ->delimiter(',');
+  tr->add_option("--replicates", t->replicates, "dem-gbm: specimens per row of a trial file, each its own row (a lab's replicates)")
+      ->capture_default_str();
   tr->add_option("--sigma3-MPa", t->sigma3_MPa, "dem-gbm: the confinements of every trial file (0: UCS; tension always)")
       ->delimiter(',')
       ->capture_default_str();

@@ -324,7 +324,7 @@ std::size_t DemGbmModel::dem_points() const {
   std::lock_guard lock(mutex_);
   std::size_t n = 0;
   for (const auto& [a, s] : subspaces_) n += s->evaluations.size();
-  return n;
+  return n + simulated_;
 }
 
 bool DemGbmModel::predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
@@ -378,6 +378,7 @@ std::map<std::string, double> DemGbmModel::simulate(std::span<const double> para
   std::vector<double> v;
   for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
   const auto e = calibration::evaluate_points(cal, {v}, 0, "point", first_seed, n_seeds);
+  ++simulated_;
   if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
   if (!e.front().ok) throw NumericalFailure(fmt::format("{}: {}", label, e.front().error));
   return e.front().responses;
@@ -469,30 +470,25 @@ fitting::DiagnoseDef serial(fitting::DiagnoseDef d) {
   return d;
 }
 
-struct Gaps {
-  double before = 0, after = 0, confined_before = 0, confined_after = 0;  // RMS [MPa]
-  double chi2_before = 0, chi2_after = 0;                                  // sum of z^2 [-]
-  std::size_t confined_n = 0;
-};
-
 // RMS of (response - measured) over every row and over the triaxial rows above the threshold, and
 // the sum of squared normalised residuals (what the fits minimise: rows of small noise count).
 Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<double>& before,
              const std::vector<double>& after, double confined_threshold_MPa) {
   Gaps g;
   double b_all = 0, a_all = 0, b_conf = 0, a_conf = 0;
+  std::size_t n_conf = 0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const double b = std::pow(before[i] - obs[i].value, 2), a = std::pow(after[i] - obs[i].value, 2);
     b_all += b, a_all += a;
     g.chi2_before += b / (obs[i].sigma * obs[i].sigma), g.chi2_after += a / (obs[i].sigma * obs[i].sigma);
-    if (obs[i].group == "triaxial" && obs[i].x > confined_threshold_MPa) b_conf += b, a_conf += a, ++g.confined_n;
+    if (obs[i].group == "triaxial" && obs[i].x > confined_threshold_MPa) b_conf += b, a_conf += a, ++n_conf;
   }
-  if (g.confined_n) {
-    g.confined_before = std::sqrt(b_conf / static_cast<double>(g.confined_n));
-    g.confined_after = std::sqrt(a_conf / static_cast<double>(g.confined_n));
+  if (n_conf) {
+    g.confined_before_MPa = std::sqrt(b_conf / static_cast<double>(n_conf));
+    g.confined_after_MPa = std::sqrt(a_conf / static_cast<double>(n_conf));
   }
-  g.before = std::sqrt(b_all / static_cast<double>(obs.size()));
-  g.after = std::sqrt(a_all / static_cast<double>(obs.size()));
+  g.before_MPa = std::sqrt(b_all / static_cast<double>(obs.size()));
+  g.after_MPa = std::sqrt(a_all / static_cast<double>(obs.size()));
   return g;
 }
 
@@ -529,11 +525,10 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   out.ucs_MPa = ucs / static_cast<double>(n_ucs);
   out.confined_threshold_MPa = def.confined_ratio * out.ucs_MPa;
   const auto& obs = out.observations;
-  const auto gaps = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa);
-  out.gap_before_MPa = gaps.before, out.gap_after_MPa = gaps.after;
-  out.confined_gap_before_MPa = gaps.confined_before, out.confined_gap_after_MPa = gaps.confined_after;
-  out.confined_n = gaps.confined_n;
-  out.chi2_before = gaps.chi2_before, out.chi2_after = gaps.chi2_after;
+  out.confined_n = static_cast<std::size_t>(std::count_if(obs.begin(), obs.end(), [&](const auto& o) {
+    return o.group == "triaxial" && o.x > out.confined_threshold_MPa;
+  }));
+  out.surrogate = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa);
   try {
     const auto base = model.confirm(fitting::given_parameters(model), "confirm_base");
     const auto final = model.confirm(out.diagnosis.final_fit.values, "confirm_final");
@@ -541,10 +536,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
       out.dem_base_responses.push_back(base.at(response_name(o)));
       out.dem_final_responses.push_back(final.at(response_name(o)));
     }
-    const auto dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa);
-    out.dem_gap_before_MPa = dem.before, out.dem_gap_after_MPa = dem.after;
-    out.dem_confined_gap_before_MPa = dem.confined_before, out.dem_confined_gap_after_MPa = dem.confined_after;
-    out.dem_chi2_before = dem.chi2_before, out.dem_chi2_after = dem.chi2_after;
+    out.dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa);
   } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
     out.dem_base_responses.clear(), out.dem_final_responses.clear();
     out.dem_error = e.what();
@@ -559,6 +551,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
 
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
   if (def.trials < 1) throw_input_error("", 0, "--seeds", "at least one trial per effect");
+  if (def.replicates < 1) throw_input_error("", 0, "--replicates", "at least one specimen per row");
   // The observation set every trial file has: one tension, one UCS, one row per confinement.
   std::vector<fitting::Observation> shape;
   shape.push_back({"tension", "tension", 0, 0, 1});
@@ -581,7 +574,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
   for (const auto& truth : truths)
     for (unsigned t = 1; t <= def.trials; ++t) {
       DemTrial trial;
-      trial.truth = truth, trial.seed = 1000 + t;
+      trial.truth = truth;
       auto p = given;
       std::string param;
       std::size_t at = md.free.size();
@@ -598,9 +591,30 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         }
         at += e.parameters.size();
       }
-      const auto r = model.simulate(p, trial.seed, 1, fmt::format("trial_{}_{}", truth, t));
-      auto obs = shape;
-      for (auto& o : obs) o.value = r.at(response_name(o));
+      std::vector<fitting::Observation> obs;
+      for (unsigned rep = 1; rep <= def.replicates; ++rep) {
+        const unsigned seed = 1000 + (t - 1) * def.replicates + rep;
+        if (rep == 1) trial.seed = seed;
+        const auto label = rep == 1 ? fmt::format("trial_{}_{}", truth, t) : fmt::format("trial_{}_{}_r{}", truth, t, rep);
+        std::map<std::string, double> r;
+        try {
+          r = model.simulate(p, seed, 1, label);
+        } catch (const NumericalFailure& e) {
+          if (trial.failure.empty()) trial.failure = e.what();
+          if (md.log) md.log(fmt::format("dem-gbm trial {} {}: replicate {} left out: {}", truth, t, rep, e.what()));
+          continue;
+        }
+        ++trial.replicates;
+        for (auto o : shape) {
+          o.value = r.at(response_name(o));
+          obs.push_back(o);
+        }
+      }
+      if (obs.empty()) {
+        trial.named = "failed";
+        out.push_back(trial);
+        continue;
+      }
       set_noise(model, obs);
       const auto d = fitting::diagnose(model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
@@ -629,15 +643,27 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
   std::string md = fmt::format("| hidden \\ named | {} | named right | parameter in its 95 % interval |\n|---|", fmt::join(cols, " | "));
   for (std::size_t c = 0; c < cols.size() + 2; ++c) md += "---:|";
   md += "\n";
+  std::size_t failed = 0;
   for (const auto& truth : cols) {
     std::map<std::string, int> named;
     int n = 0, right = 0, ci = 0;
-    for (const auto& t : trials)
-      if (t.truth == truth) ++n, ++named[t.named], right += t.named_right, ci += t.within_ci;
+    for (const auto& t : trials) {
+      if (t.truth != truth) continue;
+      if (t.named == "failed") {
+        ++failed;
+        continue;
+      }
+      ++n, ++named[t.named], right += t.named_right, ci += t.within_ci;
+    }
     if (n == 0) continue;
     md += "| " + truth + " |";
     for (const auto& c : cols) md += fmt::format(" {} |", named[c]);
     md += fmt::format(" {}/{} | {} |\n", right, n, truth == "none" ? std::string("-") : fmt::format("{}/{}", ci, n));
+  }
+  if (failed) {
+    md += fmt::format("\n{} trial(s) not counted, no replicate of their file ran:\n", failed);
+    for (const auto& t : trials)
+      if (t.named == "failed") md += fmt::format("- {} from seed {}: {}\n", t.truth, t.seed, t.failure);
   }
   return md;
 }

@@ -113,7 +113,7 @@ public:
   std::vector<std::string> overrides_of(std::span<const double> parameters) const;
   const std::vector<DemEffect>& catalogue() const { return effects_; }
   const DemModelDef& def() const { return def_; }
-  std::size_t dem_points() const;  // suites run (or kept) so far
+  std::size_t dem_points() const;  // points run (or kept) so far: the designs' and simulate()'s
   // Runs one point on other seeds (the measured data of a hidden-effect trial, a confirmation).
   std::map<std::string, double> simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
                                          const std::string& label) const;
@@ -131,6 +131,7 @@ private:
   std::vector<std::size_t> offset_;   // per effect: where its parameters start in the parameter vector
   std::vector<const DemEffectParameter*> parameter_at_;  // per position (null for the base keys)
   std::size_t per_design_extra_ = 0;
+  mutable std::atomic<std::size_t> simulated_ = 0;
   mutable std::mutex mutex_;
   mutable std::map<std::vector<std::size_t>, std::unique_ptr<Subspace>> subspaces_;
 };
@@ -142,6 +143,14 @@ struct DemDiagnoseDef {
   double confined_ratio = 0.08;       // the confined range: sigma3 > ratio x the measured UCS
 };
 
+// How far a model is from the measured rows, at the base as given (before) and the final fit (after).
+struct Gaps {
+  double before_MPa = 0, after_MPa = 0;                    // RMS of response - measured over every row
+  double confined_before_MPa = 0, confined_after_MPa = 0;  // ... over the triaxial rows above the threshold
+  double chi2_before = 0, chi2_after = 0;                  // sum of z^2 with the sigmas the tests used [-]
+  double confined_shrink() const { return confined_before_MPa > 0 ? 1 - confined_after_MPa / confined_before_MPa : 0; }
+};
+
 struct DemDiagnosis {
   std::vector<fitting::Observation> observations;
   std::vector<std::size_t> not_simulated;  // lines of rows at levels not simulated
@@ -151,14 +160,12 @@ struct DemDiagnosis {
   std::map<std::string, double> surrogate_error_MPa;  // per response
   std::vector<std::string> final_overrides;  // the final model as material overrides
   double ucs_MPa = 0, confined_threshold_MPa = 0;
-  std::size_t confined_n = 0;
-  double confined_gap_before_MPa = 0, confined_gap_after_MPa = 0, gap_before_MPa = 0, gap_after_MPa = 0;
-  double chi2_before = 0, chi2_after = 0;  // sum of z^2 over the rows, with the sigmas the tests used
-  // The same gaps run by the DEM: the base as given and the final fit as suites on the model's
-  // seeds (DemGbmModel::confirm). Empty responses and dem_error set when the final point's run failed.
+  std::size_t confined_n = 0;  // rows in the confined range
+  Gaps surrogate;              // the surrogates' predictions
+  // The same run by the DEM: the base as given and the final fit as suites on the model's seeds
+  // (DemGbmModel::confirm). Empty responses and dem_error set when the final point's run failed.
   std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
-  double dem_confined_gap_before_MPa = 0, dem_confined_gap_after_MPa = 0, dem_gap_before_MPa = 0, dem_gap_after_MPa = 0;
-  double dem_chi2_before = 0, dem_chi2_after = 0;
+  Gaps dem;
   std::string dem_error;
   std::size_t dem_points = 0;
   unsigned seeds = 0;
@@ -182,18 +189,24 @@ struct DemTrialsDef {
   DemModelDef model;                  // its responses are set from sigma3_MPa
   std::vector<double> sigma3_MPa{0, 5, 10, 20};  // 0: a UCS test; tension always
   unsigned trials = 5;                // per effect, plus as many with no effect
+  unsigned replicates = 1;            // specimens per row of a trial file (a lab's replicates)
   fitting::DiagnoseDef diagnose{.max_rounds = 1};
 };
 
 struct DemTrial {
-  std::string truth, named;          // "none" when no effect
+  std::string truth, named;          // "none" when no effect; named "failed" when no replicate ran
   double value = 0, estimate = 0, std_err = 0;  // the effect's first parameter
   bool named_right = false, within_ci = false;
-  unsigned seed = 0;
+  unsigned seed = 0;                 // of the first replicate
+  unsigned replicates = 0;           // in the trial file: a replicate whose run failed is left out
+  std::string failure;               // the first failed replicate's error
 };
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
-// model does not use (1000 + trial), then the diagnosis on them. The designs are built once.
+// model does not use (trial t, replicate r of R: 1000 + (t - 1) R + r), each replicate its own row
+// of the trial file, then the diagnosis on them. The designs are built once. A replicate whose run
+// fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
+// specimen that gave no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects);
 

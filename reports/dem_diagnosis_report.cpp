@@ -17,9 +17,6 @@ using dem_diagnosis::DemDiagnosis;
 
 std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
 double z(double pred, const fitting::Observation& o) { return (pred - o.value) / o.sigma; }
-double shrink(double before, double after) { return before > 0 ? 1 - after / before : 0; }
-double shrink(const DemDiagnosis& d) { return shrink(d.confined_gap_before_MPa, d.confined_gap_after_MPa); }
-double dem_shrink(const DemDiagnosis& d) { return shrink(d.dem_confined_gap_before_MPa, d.dem_confined_gap_after_MPa); }
 bool confirmed(const DemDiagnosis& d) { return !d.dem_final_responses.empty(); }
 // A confirmed response of row k, NaN where the run failed.
 double dem_at(const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : std::nan(""); }
@@ -46,25 +43,28 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"mechanism", mechanism},
           {"parameters", fitted_parameters(d.final_fit)},
           {"final_overrides", r.final_overrides},
-          {"gap_before", r.gap_before_MPa},
-          {"gap_after", r.gap_after_MPa},
+          {"gap_before", r.surrogate.before_MPa},
+          {"gap_after", r.surrogate.after_MPa},
           {"gap_units", "MPa (RMS of simulation - measurement over the simulated rows; sigma_t for tension rows)"},
-          {"chi2_before", r.chi2_before},
-          {"chi2_after", r.chi2_after},
+          {"chi2_before", r.surrogate.chi2_before},
+          {"chi2_after", r.surrogate.chi2_after},
           {"confined",
-           {{"sigma3_threshold_MPa", r.confined_threshold_MPa}, {"n", r.confined_n}, {"gap_before_MPa", r.confined_gap_before_MPa},
-            {"gap_after_MPa", r.confined_gap_after_MPa}, {"shrink_fraction", shrink(r)}}},
+           {{"sigma3_threshold_MPa", r.confined_threshold_MPa},
+            {"n", r.confined_n},
+            {"gap_before_MPa", r.surrogate.confined_before_MPa},
+            {"gap_after_MPa", r.surrogate.confined_after_MPa},
+            {"shrink_fraction", r.surrogate.confined_shrink()}}},
           {"dem_confirmation",
            confirmed(r) ? json{{"seeds", r.seeds},
                                {"base_responses", r.dem_base_responses},
                                {"final_responses", r.dem_final_responses},
-                               {"gap_before_MPa", r.dem_gap_before_MPa},
-                               {"gap_after_MPa", r.dem_gap_after_MPa},
-                               {"confined_gap_before_MPa", r.dem_confined_gap_before_MPa},
-                               {"confined_gap_after_MPa", r.dem_confined_gap_after_MPa},
-                               {"confined_shrink_fraction", dem_shrink(r)},
-                               {"chi2_before", r.dem_chi2_before},
-                               {"chi2_after", r.dem_chi2_after}}
+                               {"gap_before_MPa", r.dem.before_MPa},
+                               {"gap_after_MPa", r.dem.after_MPa},
+                               {"confined_gap_before_MPa", r.dem.confined_before_MPa},
+                               {"confined_gap_after_MPa", r.dem.confined_after_MPa},
+                               {"confined_shrink_fraction", r.dem.confined_shrink()},
+                               {"chi2_before", r.dem.chi2_before},
+                               {"chi2_after", r.dem.chi2_after}}
                         : json{{"error", r.dem_error}}},
           {"rounds", rounds},
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
@@ -83,14 +83,16 @@ nlohmann::json to_json(const DemDiagnosis& r) {
 std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   const auto& d = r.diagnosis;
   std::string out = "# Diagnosis: the grain-based DEM against the measured data\n\n";
-  out += d.added.empty() ? "**No mechanism added: " + d.verdict + "**\n\n"
-                         : fmt::format("**Added {}: sum of z^2 {} -> {}; RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %){}.**\n\n",
-                                       fmt::join(d.added, ", "), g4(r.chi2_before), g4(r.chi2_after), g4(r.gap_before_MPa), g4(r.gap_after_MPa),
-                                       g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa), -100 * shrink(r),
-                                       confirmed(r) ? fmt::format("; run by the DEM {} -> {} MPa ({:+.0f} %)",
-                                                                  g4(r.dem_confined_gap_before_MPa),
-                                                                  g4(r.dem_confined_gap_after_MPa), -100 * dem_shrink(r))
-                                                    : std::string());
+  const auto& gap = r.surrogate;
+  const std::string by_dem = confirmed(r) ? fmt::format("; run by the DEM {} -> {} MPa ({:+.0f} %)", g4(r.dem.confined_before_MPa),
+                                                        g4(r.dem.confined_after_MPa), -100 * r.dem.confined_shrink())
+                                          : std::string();
+  out += d.added.empty()
+             ? "**No mechanism added: " + d.verdict + "**\n\n"
+             : fmt::format("**Added {}: sum of z^2 {} -> {}; RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %){}.**\n\n",
+                           fmt::join(d.added, ", "), g4(gap.chi2_before), g4(gap.chi2_after), g4(gap.before_MPa),
+                           g4(gap.after_MPa), g4(gap.confined_before_MPa), g4(gap.confined_after_MPa),
+                           -100 * gap.confined_shrink(), by_dem);
   for (const auto& name : d.added)
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";
@@ -104,15 +106,15 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   if (!r.not_simulated.empty())
     out += fmt::format("Rows not simulated (other confinement levels, true-triaxial rows): lines {}.\n\n", fmt::join(r.not_simulated, ", "));
   out += "| gap (RMS of simulation - measurement) | before | after |\n|---|---:|---:|\n";
-  out += fmt::format("| all simulated rows (MPa) | {} | {} |\n", g4(r.gap_before_MPa), g4(r.gap_after_MPa));
+  out += fmt::format("| all simulated rows (MPa) | {} | {} |\n", g4(r.surrogate.before_MPa), g4(r.surrogate.after_MPa));
   out += fmt::format("| confined, sigma3 > {} MPa (n = {}) | {} | {} |\n", g4(r.confined_threshold_MPa), r.confined_n,
-                     g4(r.confined_gap_before_MPa), g4(r.confined_gap_after_MPa));
-  out += fmt::format("| sum of z^2 over the rows | {} | {} |\n", g4(r.chi2_before), g4(r.chi2_after));
+                     g4(r.surrogate.confined_before_MPa), g4(r.surrogate.confined_after_MPa));
+  out += fmt::format("| sum of z^2 over the rows | {} | {} |\n", g4(r.surrogate.chi2_before), g4(r.surrogate.chi2_after));
   if (confirmed(r)) {
-    out += fmt::format("| run by the DEM: all simulated rows (MPa) | {} | {} |\n", g4(r.dem_gap_before_MPa), g4(r.dem_gap_after_MPa));
-    out += fmt::format("| run by the DEM: confined (MPa) | {} | {} ({:+.0f} %) |\n", g4(r.dem_confined_gap_before_MPa),
-                       g4(r.dem_confined_gap_after_MPa), -100 * dem_shrink(r));
-    out += fmt::format("| run by the DEM: sum of z^2 | {} | {} |\n\n", g4(r.dem_chi2_before), g4(r.dem_chi2_after));
+    out += fmt::format("| run by the DEM: all simulated rows (MPa) | {} | {} |\n", g4(r.dem.before_MPa), g4(r.dem.after_MPa));
+    out += fmt::format("| run by the DEM: confined (MPa) | {} | {} ({:+.0f} %) |\n", g4(r.dem.confined_before_MPa),
+                       g4(r.dem.confined_after_MPa), -100 * r.dem.confined_shrink());
+    out += fmt::format("| run by the DEM: sum of z^2 | {} | {} |\n\n", g4(r.dem.chi2_before), g4(r.dem.chi2_after));
     out += fmt::format("Before and after: the base as given and the final fit. The first rows are the surrogates' "
                        "predictions; the \"run by the DEM\" rows are DEM suites at those two points on the model's {} seeds "
                        "and specimens. z uses each row's sigma below; the RMS gaps in MPa weigh every row alike, so a "

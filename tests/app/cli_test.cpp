@@ -154,6 +154,9 @@ TEST_CASE("cli: diagnose-trials --hidden none counts false alarms over the files
   const auto dem = gbmlab("diagnose-trials --model dem-gbm --hidden none");
   CHECK(dem.code == 1);
   CHECK(dem.out.find("--hidden: is for hb-gsi") != std::string::npos);
+  const auto replicates = gbmlab("diagnose-trials --replicates 3");
+  CHECK(replicates.code == 1);
+  CHECK(replicates.out.find("--replicates: is for dem-gbm") != std::string::npos);
 }
 
 TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {

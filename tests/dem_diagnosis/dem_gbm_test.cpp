@@ -128,15 +128,32 @@ TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its abse
   CHECK(r[1].absent == 9);
 }
 
-TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden boundary damage and nothing where there is none, "
-          "and the diagnosis of the damage trial's data runs its final fit by the DEM, which is nearer the data there") {
+TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran and lists those with no replicate left, with why") {
+  std::vector<DemTrial> trials(4);
+  trials[0].truth = "none", trials[0].named = "none", trials[0].named_right = true;
+  trials[1].truth = "none", trials[1].named = "failed", trials[1].seed = 1004, trials[1].failure = "no peak before the strain limit";
+  trials[2].truth = "boundary_damage", trials[2].named = "boundary_damage", trials[2].named_right = true, trials[2].within_ci = true;
+  trials[3].truth = "boundary_damage", trials[3].named = "none";
+  const auto md = dem_confusion_markdown(trials, {"boundary_damage"});
+  CHECK(md.find("| none | 1 | 0 | 1/1 | - |") != std::string::npos);
+  CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 | 1/2 |") != std::string::npos);
+  CHECK(md.find("1 trial(s) not counted") != std::string::npos);
+  CHECK(md.find("- none from seed 1004: no peak before the strain limit") != std::string::npos);
+}
+
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name the hidden boundary damage and nothing where "
+          "there is none, and the diagnosis of the damage trial's data runs its final fit by the DEM, which is nearer the data there") {
   DemTrialsDef t;
   t.model = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction"});
   std::filesystem::remove_all(t.model.out);
   t.sigma3_MPa = {0, 3, 10};
   t.trials = 1;
+  t.replicates = 2;
   const auto trials = run_dem_trials(t);
   REQUIRE(trials.size() == 3);  // none, then the catalogue's order: friction, damage
+  // Replicate r of trial 1 on seed 1000 + r, each its own run.
+  CHECK(trials.front().seed == 1001);
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "trial_boundary_damage_1_r2" / "evaluations" / "e000" / "seed1002"));
   auto of = [&](const std::string& truth) {
     for (const auto& x : trials)
       if (x.truth == truth) return x;
@@ -183,11 +200,11 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens name the hidden bound
   // with each row's noise), and on the row damage acts on: the tensile strength comes down to the
   // damaged specimen's. (The RMS gap in MPa need not shrink: it is dominated by the confined rows'
   // seed scatter, which no effect here explains.)
-  CHECK(d.dem_chi2_after < d.dem_chi2_before);
+  CHECK(d.dem.chi2_after < d.dem.chi2_before);
   REQUIRE(d.observations.front().group == "tension");
   const double measured_sigma_t = d.observations.front().value;
   CHECK(std::abs(d.dem_final_responses.front() - measured_sigma_t) < std::abs(d.dem_base_responses.front() - measured_sigma_t));
-  MESSAGE("run by the DEM: sum z^2 ", d.dem_chi2_before, " -> ", d.dem_chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
-          d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem_gap_before_MPa, " -> ", d.dem_gap_after_MPa,
-          " MPa (surrogates ", d.gap_before_MPa, " -> ", d.gap_after_MPa, ")");
+  MESSAGE("run by the DEM: sum z^2 ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
+          d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
+          " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
 }
