@@ -151,20 +151,23 @@ void run_dem_trials(const TrialsOptions& o) {
   std::vector<std::string> effects;
   for (const auto& t : trials)
     if (t.truth != "none" && std::find(effects.begin(), effects.end(), t.truth) == effects.end()) effects.push_back(t.truth);
-  std::string csv = "truth,trial_seed,replicates,named,named_right,value,estimate,std_err,within_95ci\n";
+  std::string csv = "truth,trial_seed,replicates,tests_at_strain_limit,named,named_right,value,estimate,std_err,within_95ci\n";
   int alarms = 0, none = 0;
+  std::size_t at_limit = 0;
   for (const auto& t : trials) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.named, t.named_right ? 1 : 0, t.value,
-                       t.estimate, t.std_err, t.within_ci ? 1 : 0);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.at_strain_limit, t.named,
+                       t.named_right ? 1 : 0, t.value, t.estimate, t.std_err, t.within_ci ? 1 : 0);
     if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
+    at_limit += t.at_strain_limit;
   }
   const std::string md = fmt::format(
       "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds, "
       "measured data on seeds 1001+ ({} per row of a trial file); alpha = {}. Rows: the hidden effect; columns: "
-      "the first effect named. False alarms {}/{}.\n\n{}",
+      "the first effect named. False alarms {}/{}. Compression tests of the trial files still hardening at the strain "
+      "limit, read there (the largest stress within it): {}.\n\n{}",
       o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds,
       o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha, alarms, none,
-      dem_diagnosis::dem_confusion_markdown(trials, effects));
+      at_limit, dem_diagnosis::dem_confusion_markdown(trials, effects));
   OutputSet out(o.out, o.force);
   out.add("confusion.md", md);
   out.add("trials.csv", csv);

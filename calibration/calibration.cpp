@@ -231,13 +231,18 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
     if (!r.ok) throw std::runtime_error(fmt::format("{}: {}", r.name, r.error));
 }
 
-// A compression test whose stress still rose at the strain limit has no strength to compare
-// (bonds too strong to break under the confinement: the specimen only deforms elastically): a
-// failed evaluation, not a number for the surrogates. A plateau reached before the limit (a
-// ductile specimen) is a strength.
-const json& measured_strength(const json& summary, const dem::LabDef& def) {
-  if (summary.at("test") != "tension" && summary.at("stop_reason") == "strain limit" &&
-      !summary.at("peak_confirmed").get<bool>() && summary.at("peak_axial_strain").get<double>() >= 0.98 * def.strain_limit)
+// A compression test whose stress still rose at the strain limit has no peak. In a calibration
+// that is a point whose bonds are too strong to break under the confinement (the specimen only
+// deforms elastically): a failed evaluation, not a number for the surrogates. Where weak grain
+// boundaries harden under confinement (strength_at_strain_limit) it is read as a lab reads a
+// ductile specimen: the largest stress within the limit. A plateau before the limit is a strength.
+bool hardening_at_limit(const json& summary, const dem::LabDef& def) {
+  return summary.at("test") != "tension" && summary.at("stop_reason") == "strain limit" &&
+         !summary.at("peak_confirmed").get<bool>() && summary.at("peak_axial_strain").get<double>() >= 0.98 * def.strain_limit;
+}
+
+const json& measured_strength(const json& summary, const dem::LabDef& def, bool at_limit) {
+  if (!at_limit && hardening_at_limit(summary, def))
     throw NumericalFailure(fmt::format("no peak before the strain limit ({:.4g} MPa at axial strain {:.3g}): no strength to compare",
                                        summary.at("sigma1_MPa").get<double>(), summary.at("peak_axial_strain").get<double>()));
   return summary;
@@ -288,7 +293,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           if (kept && kept->value("material", std::string()) == m.file &&
                               dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share) {
                             ++n_kept;
-                            return measured_strength(*kept, need[t].def).dump();
+                            return measured_strength(*kept, need[t].def, def.strength_at_strain_limit).dump();
                           }
                           const auto spec = dem::load_specimen(specimen_dir);
                           auto w = dem::build_world(spec, m);
@@ -299,7 +304,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           if (r.interrupted) throw Interrupted("interrupted");
                           auto summary = dem::lab_summary(r, spec, m.file);
                           write_file_atomic(dir / "summary.json", json_text(summary) + "\n");
-                          return measured_strength(summary, need[t].def).dump();
+                          return measured_strength(summary, need[t].def, def.strength_at_strain_limit).dump();
                         }});
       }
   // A line per finished test, with the batch's count and an estimate of what is left (a batch of
@@ -327,7 +332,9 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
       if (e.error.empty()) e.error = fmt::format("{}: {}", outcomes[k].name, outcomes[k].error);
       continue;
     }
-    results[members[k].point][members[k].seed][need[members[k].test].name] = json::parse(outcomes[k].result);
+    auto summary = json::parse(outcomes[k].result);
+    if (hardening_at_limit(summary, need[members[k].test].def)) ++e.at_strain_limit;
+    results[members[k].point][members[k].seed][need[members[k].test].name] = std::move(summary);
   }
   for (std::size_t p = 0; p < points.size(); ++p) {
     auto& e = out[p];

@@ -100,6 +100,9 @@ struct CalibrationDef {
   unsigned confirm_seeds = 3;                // other seeds for the confirmation
   double confirm_width = 0, confirm_height = 0;  // 0: the search size
   int jobs = 0;                              // tests at a time (0: the cores)
+  // A compression test still hardening at the strain limit (a ductile specimen): true reads its
+  // strength there, the largest stress within the limit, as a lab does; false fails the point.
+  bool strength_at_strain_limit = false;
   std::filesystem::path out;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;
@@ -115,6 +118,7 @@ struct Evaluation {
   double objective = 0;                      // sum ((response - target) / tolerance)^2
   bool ok = true;
   std::string error;                         // a failed run (instability) is recorded, not fatal
+  std::size_t at_strain_limit = 0;           // tests whose strength is read at the strain limit
 };
 
 struct KeyRange {

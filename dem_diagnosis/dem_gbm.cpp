@@ -251,6 +251,7 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
   s->cal.width = def_.width, s->cal.height = def_.height;
   s->cal.seeds = def_.seeds;
   s->cal.jobs = def_.jobs;
+  s->cal.strength_at_strain_limit = true;
   s->cal.out = def_.out / "runs" / s->name;
   s->cal.stop = def_.stop;
   s->cal.log = def_.log;
@@ -327,6 +328,14 @@ std::size_t DemGbmModel::dem_points() const {
   return n + simulated_;
 }
 
+std::size_t DemGbmModel::tests_at_strain_limit() const {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [a, s] : subspaces_)
+    for (const auto& e : s->evaluations) n += e.at_strain_limit;
+  return n + simulated_at_limit_;
+}
+
 bool DemGbmModel::predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
                           std::span<double> responses) const {
   const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
@@ -378,7 +387,7 @@ std::map<std::string, double> DemGbmModel::simulate(std::span<const double> para
   std::vector<double> v;
   for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
   const auto e = calibration::evaluate_points(cal, {v}, 0, "point", first_seed, n_seeds);
-  ++simulated_;
+  ++simulated_, simulated_at_limit_ += e.front().at_strain_limit;
   if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
   if (!e.front().ok) throw NumericalFailure(fmt::format("{}: {}", label, e.front().error));
   return e.front().responses;
@@ -443,11 +452,15 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
 void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations) {
   const auto cv = model.seed_cv();
   const auto loo = model.surrogate_error();
+  std::map<std::string, double> rows;  // per response: its replicates share the model's error
+  for (const auto& o : observations) ++rows[response_name(o)];
   for (auto& o : observations) {
     const double lab = o.sigma_given ? o.sigma : 0;
     const double c = cv.count(o.group) ? cv.at(o.group) : 0;
     const double y = std::abs(o.value);
-    const double var = std::pow(c * y, 2) + std::pow(loo.at(response_name(o)), 2) + lab * lab;
+    const auto name = response_name(o);
+    const double model_var = std::pow(c * y, 2) / model.def().seeds + std::pow(loo.at(name), 2);
+    const double var = std::pow(c * y, 2) + rows.at(name) * model_var + lab * lab;
     o.sigma = std::max(std::sqrt(var), 1e-3 * y + 1e-6);
     o.sigma_given = true;
   }
@@ -542,6 +555,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     out.dem_error = e.what();
   }
   out.dem_points = model.dem_points();
+  out.tests_at_strain_limit = model.tests_at_strain_limit();
   out.seeds = def.model.seeds;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -597,8 +611,10 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         if (rep == 1) trial.seed = seed;
         const auto label = rep == 1 ? fmt::format("trial_{}_{}", truth, t) : fmt::format("trial_{}_{}_r{}", truth, t, rep);
         std::map<std::string, double> r;
+        const auto at_limit = model.tests_at_strain_limit();
         try {
           r = model.simulate(p, seed, 1, label);
+          trial.at_strain_limit += model.tests_at_strain_limit() - at_limit;
         } catch (const NumericalFailure& e) {
           if (trial.failure.empty()) trial.failure = e.what();
           if (md.log) md.log(fmt::format("dem-gbm trial {} {}: replicate {} left out: {}", truth, t, rep, e.what()));

@@ -15,11 +15,16 @@
 // a Sobol design over its parameters (the null's points, with the effect absent, join every
 // candidate's), each point a suite on the same specimens and seeds (common random numbers),
 // Gaussian processes of every response. The noise of an observation is estimated, not assumed:
-// sd^2 = (cv y)^2 + sd_surrogate^2 + sd_lab^2, with cv the seed-to-seed coefficient of variation
-// pooled per test kind over the null design's replicate seeds (the measured specimen is one draw
-// of that scatter), sd_surrogate the RMS leave-one-out error of that response's surrogates over
-// every model built (the model's own seed noise and where the surrogate has not seen a run), and
-// sd_lab a row's sigma1_sd_MPa. Every test of every point is kept on disk
+// sd^2 = (cv y)^2 + n ((cv y)^2 / n_seeds + sd_surrogate^2) + sd_lab^2, with cv the seed-to-seed
+// coefficient of variation pooled per test kind over the null design's replicate seeds (the
+// measured specimen is one draw of that scatter), n_seeds the model's seeds, sd_surrogate the RMS
+// leave-one-out error of that response's surrogates over every model built (where the surrogate
+// has not seen a run), and sd_lab a row's sigma1_sd_MPa. The model's prediction errs by one error
+// shared by the n rows of a response (replicates): its packings' draw (every design point runs the
+// same seeds, so the leave-one-out error cannot see it) and its surrogate's. n times their
+// variance per row gives the rows' mean its true weight, 1 / ((cv y)^2 / n + (cv y)^2 / n_seeds +
+// sd_surrogate^2); independent rows would let replicates average the model's error away.
+// Every test of every point is kept on disk
 // (calibration::evaluate_points): an interrupted diagnosis resumes without redoing a run.
 //
 // Catalogue (parameter, absent value; mechanism):
@@ -114,6 +119,10 @@ public:
   const std::vector<DemEffect>& catalogue() const { return effects_; }
   const DemModelDef& def() const { return def_; }
   std::size_t dem_points() const;  // points run (or kept) so far: the designs' and simulate()'s
+  // Of their tests, the compression tests still hardening at the strain limit: their strength is
+  // the largest stress within it (a ductile specimen read as a lab reads one), for the designs and
+  // the simulated points alike, so that no seed is dropped for being ductile.
+  std::size_t tests_at_strain_limit() const;
   // Runs one point on other seeds (the measured data of a hidden-effect trial, a confirmation).
   std::map<std::string, double> simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
                                          const std::string& label) const;
@@ -131,7 +140,7 @@ private:
   std::vector<std::size_t> offset_;   // per effect: where its parameters start in the parameter vector
   std::vector<const DemEffectParameter*> parameter_at_;  // per position (null for the base keys)
   std::size_t per_design_extra_ = 0;
-  mutable std::atomic<std::size_t> simulated_ = 0;
+  mutable std::atomic<std::size_t> simulated_ = 0, simulated_at_limit_ = 0;
   mutable std::mutex mutex_;
   mutable std::map<std::vector<std::size_t>, std::unique_ptr<Subspace>> subspaces_;
 };
@@ -167,7 +176,7 @@ struct DemDiagnosis {
   std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
   Gaps dem;
   std::string dem_error;
-  std::size_t dem_points = 0;
+  std::size_t dem_points = 0, tests_at_strain_limit = 0;
   unsigned seeds = 0;
   double wall_seconds = 0;
 };
@@ -199,6 +208,7 @@ struct DemTrial {
   bool named_right = false, within_ci = false;
   unsigned seed = 0;                 // of the first replicate
   unsigned replicates = 0;           // in the trial file: a replicate whose run failed is left out
+  std::size_t at_strain_limit = 0;   // its tests read at the strain limit (DemGbmModel::tests_at_strain_limit)
   std::string failure;               // the first failed replicate's error
 };
 

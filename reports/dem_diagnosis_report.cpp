@@ -71,11 +71,12 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"points", points},
           {"rows_not_simulated", r.not_simulated},
           {"noise",
-           {{"form", "sd^2 = (cv y)^2 + sd_surrogate^2 + sd_lab^2: cv pooled per test kind over the null design's seeds, sd_surrogate the RMS leave-one-out error of the surrogates"},
+           {{"form", "sd^2 = (cv y)^2 + n ((cv y)^2 / n_seeds + sd_surrogate^2) + sd_lab^2: cv pooled per test kind over the null design's seeds, sd_surrogate the RMS leave-one-out error of the surrogates; the model's error (its n_seeds packings, its surrogate) is shared by the n rows of a response"},
             {"seed_cv", r.seed_cv},
             {"surrogate_error_MPa", r.surrogate_error_MPa},
             {"seeds", r.seeds}}},
           {"dem_points", r.dem_points},
+          {"tests_at_strain_limit", r.tests_at_strain_limit},
           {"wall_time_s", r.wall_seconds},
           {"verdict", d.verdict}};
 }
@@ -97,12 +98,17 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";
   out += fmt::format("{} DEM points ({} seeds each, {:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
-                     "of variation {}), the surrogates' leave-one-out error and a row's sigma1_sd_MPa.\n\n",
+                     "of variation {}) of the measured specimen and of the model's mean over its seeds, the surrogates' "
+                     "leave-one-out error and a row's sigma1_sd_MPa.\n\n",
                      r.dem_points, r.seeds, r.wall_seconds, [&] {
                        std::string s;
                        for (const auto& [g, cv] : r.seed_cv) s += fmt::format("{}{} {:.1f} %", s.empty() ? "" : ", ", g, 100 * cv);
                        return s;
                      }());
+  if (r.tests_at_strain_limit)
+    out += fmt::format("{} compression tests were still hardening at the strain limit: their strength is the largest "
+                       "stress within it.\n\n",
+                       r.tests_at_strain_limit);
   if (!r.not_simulated.empty())
     out += fmt::format("Rows not simulated (other confinement levels, true-triaxial rows): lines {}.\n\n", fmt::join(r.not_simulated, ", "));
   out += "| gap (RMS of simulation - measurement) | before | after |\n|---|---:|---:|\n";

@@ -11,6 +11,7 @@
 #include "tests/approx.hpp"
 #include "tests/input_error_of.hpp"
 #include "dem/lab/lab.hpp"
+#include "dem/lab/lab_output.hpp"
 #include "dem/lab/specimen.hpp"
 
 using namespace gbmlab;
@@ -137,7 +138,8 @@ TEST_CASE("calibration: a calibrated contact modulus keeps the starting packings
   }
 }
 
-TEST_CASE("calibration: a confined test still rising at the strain limit is a failed evaluation, not a strength") {
+TEST_CASE("calibration: a confined test still rising at the strain limit is a failed evaluation, not a strength, unless it "
+          "is to be read there") {
   // Bonds this strong in shear leave a 35 MPa biaxial specimen elastic up to the strain limit;
   // its "peak" (~1 GPa at 2 % strain) once went into the surrogates as a strength.
   CalibrationDef def;
@@ -151,6 +153,15 @@ TEST_CASE("calibration: a confined test still rising at the strain limit is a fa
   REQUIRE(e.size() == 1);
   CHECK_FALSE(e[0].ok);
   CHECK(e[0].error.find("no peak before the strain limit") != std::string::npos);
+  // Read as a lab reads a ductile specimen (the DEM diagnosis does): the largest stress within the
+  // limit, counted. The kept test is reread, not rerun.
+  def.strength_at_strain_limit = true;
+  const auto read = evaluate_points(def, {{1.5e9, 1.5e9}}, 0, "e", 1, 1);
+  REQUIRE(read[0].ok);
+  CHECK(read[0].at_strain_limit == 1);
+  const auto summary = dem::load_lab_summary(def.out / "evaluations" / "e000" / "seed1" / "biaxial_35MPa" / "summary.json");
+  CHECK(read[0].responses.at("sigma1_MPa@35") == summary.at("sigma1_MPa").get<double>());
+  CHECK(summary.at("stop_reason") == "strain limit");
 }
 
 TEST_CASE("calibration: specimens and tests kept from another specimen size are refused, not mixed in") {
