@@ -2,25 +2,29 @@
 # Hidden-effect trials of the DEM diagnosis (issue 12): "measured" files made by the DEM with one
 # catalogue effect on at a value the workflow is not told (seeds 1001+, which the model never
 # uses), TRIALS per effect plus TRIALS with none, then the whole workflow on each; REPLICATES
-# specimens per row of a trial file, as a lab tests them.
-#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES]   (default 5, 5x12, 1; ~30 min on 2 cores)
+# specimens per row of a trial file, as a lab tests them; MODEL_SEEDS seeds per design point.
+#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS]   (default 5, 5x12, 1, 2; ~15 min on 2 cores,
+#   about 3 min per extra 5 trials x replicate, the designs' ~10 min per model seed)
 # Coarse particles (R_min 0.2 mm) and 0.8/1.6 mm grains keep a test at seconds; the base is the
 # granulated marble's boundaries with phi_b = 35 deg, c_b refitted in every model.
 # Runs are kept in runs/dem_trials/ (a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
-# (trials_REPLICATES_replicates/ with more than one).
+# (trials_REPLICATES_replicates/ with more than one, ..._MODEL_SEEDS_seeds/ with other than 2 model seeds).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 trials=${1:-5}
 size=${2:-5x12}
 replicates=${3:-1}
+model_seeds=${4:-2}
 runs=runs/dem_trials
 out=reports/dem_diagnosis/trials
 [ "$replicates" = 1 ] || out=${out}_${replicates}_replicates
+[ "$model_seeds" = 2 ] || out=${out}_${model_seeds}_seeds
 mkdir -p "$out" "$runs"
 start=$(date +%s)
 build/gbmlab diagnose-trials --model dem-gbm --material data/dem/marble_granulated.toml \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
-  --free smooth_joint.c_b_Pa=1e5:5e7 --size-mm "$size" --seeds "$trials" --sigma3-MPa 0,3,10,20 --replicates "$replicates" \
+  --free smooth_joint.c_b_Pa=1e5:5e7 --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
+  --sigma3-MPa 0,3,10,20 --replicates "$replicates" \
   --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
-echo "gbmlab dem trials: $trials per effect, $size mm, $replicates per row, $(( $(date +%s) - start )) s -> $out/"
+echo "gbmlab dem trials: $trials per effect, $size mm, $replicates per row, $model_seeds model seeds, $(( $(date +%s) - start )) s -> $out/"
