@@ -48,6 +48,19 @@ std::string group_of(const std::string& response) {
 
 std::size_t design_size(std::size_t d) { return std::max<std::size_t>(2 * d + 2, 6); }
 
+// Common random numbers: run `run` (a folder under out/runs/) on the null model's packings, copied
+// once they exist.
+void share_null_specimens(const fs::path& out, const std::string& run) {
+  const auto from = out / "runs" / "null" / "specimens", to = out / "runs" / run / "specimens";
+  if (fs::exists(from) && !fs::exists(to)) {
+    fs::create_directories(to.parent_path());
+    fs::copy(from, to, fs::copy_options::recursive);
+  }
+}
+
+// The rows whose gap is the confined range's.
+bool confined(const fitting::Observation& o, double threshold_MPa) { return o.group == "triaxial" && o.x > threshold_MPa; }
+
 }  // namespace
 
 std::vector<std::string> effect_names() {
@@ -269,12 +282,7 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
     for (std::size_t k = 0; k < d; ++k) v.push_back(fitting::to_value(bound_of(s->keys[k]), u[k]));
     points.push_back(v);
   }
-  // The same packings for every model (common random numbers): the null's specimens, copied.
-  const auto null_specimens = def_.out / "runs" / "null" / "specimens";
-  if (!active.empty() && fs::exists(null_specimens) && !fs::exists(s->cal.out / "specimens")) {
-    fs::create_directories(s->cal.out);
-    fs::copy(null_specimens, s->cal.out / "specimens", fs::copy_options::recursive);
-  }
+  if (!active.empty()) share_null_specimens(def_.out, s->name);  // the same packings for every model
   if (def_.log) def_.log(fmt::format("dem-gbm: {} model, {} points x {} seeds", s->name, points.size(), def_.seeds));
   s->evaluations = calibration::evaluate_points(s->cal, points, 0, "design", 1, def_.seeds);
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
@@ -401,11 +409,7 @@ std::map<std::string, double> DemGbmModel::confirm(std::span<const double> param
     if (!e.ok) throw NumericalFailure(fmt::format("the material as given: {}", e.error));
     return e.responses;
   }
-  const auto specimens = null.cal.out / "specimens", to = def_.out / "runs" / label / "specimens";
-  if (fs::exists(specimens) && !fs::exists(to)) {
-    fs::create_directories(to.parent_path());
-    fs::copy(specimens, to, fs::copy_options::recursive);
-  }
+  share_null_specimens(def_.out, label);
   return simulate(parameters, 1, def_.seeds, label);
 }
 
@@ -494,7 +498,7 @@ Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<dou
     const double b = std::pow(before[i] - obs[i].value, 2), a = std::pow(after[i] - obs[i].value, 2);
     b_all += b, a_all += a;
     g.chi2_before += b / (obs[i].sigma * obs[i].sigma), g.chi2_after += a / (obs[i].sigma * obs[i].sigma);
-    if (obs[i].group == "triaxial" && obs[i].x > confined_threshold_MPa) b_conf += b, a_conf += a, ++n_conf;
+    if (confined(obs[i], confined_threshold_MPa)) b_conf += b, a_conf += a, ++n_conf;
   }
   if (n_conf) {
     g.confined_before_MPa = std::sqrt(b_conf / static_cast<double>(n_conf));
@@ -538,9 +542,8 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   out.ucs_MPa = ucs / static_cast<double>(n_ucs);
   out.confined_threshold_MPa = def.confined_ratio * out.ucs_MPa;
   const auto& obs = out.observations;
-  out.confined_n = static_cast<std::size_t>(std::count_if(obs.begin(), obs.end(), [&](const auto& o) {
-    return o.group == "triaxial" && o.x > out.confined_threshold_MPa;
-  }));
+  out.confined_n = static_cast<std::size_t>(
+      std::count_if(obs.begin(), obs.end(), [&](const auto& o) { return confined(o, out.confined_threshold_MPa); }));
   out.surrogate = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa);
   try {
     const auto base = model.confirm(fitting::given_parameters(model), "confirm_base");
