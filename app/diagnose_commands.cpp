@@ -125,7 +125,7 @@ void run_diagnose(const DiagnoseOptions& o) {
 struct TrialsOptions {
   std::string model = "hb-gsi", out;
   std::vector<std::string> variants{"known-sigma"};
-  unsigned seeds = 10, replicates = 1;
+  unsigned seeds = 10, replicates = 1, model_seed_sets = 1;
   double alpha = 0.05;
   bool force = false, as_json = false;
   DemOptions dem;
@@ -144,6 +144,7 @@ void run_dem_trials(const TrialsOptions& o) {
   td.sigma3_MPa = o.sigma3_MPa;
   td.trials = o.seeds;
   td.replicates = o.replicates;
+  td.model_seed_sets = o.model_seed_sets;
   td.diagnose = diagnose_def(o.alpha, o.effects);
   td.diagnose.max_rounds = o.dem.rounds;
   const auto trials = dem_diagnosis::run_dem_trials(td);
@@ -151,21 +152,25 @@ void run_dem_trials(const TrialsOptions& o) {
   std::vector<std::string> effects;
   for (const auto& t : trials)
     if (t.truth != "none" && std::find(effects.begin(), effects.end(), t.truth) == effects.end()) effects.push_back(t.truth);
-  std::string csv = "truth,trial_seed,replicates,tests_at_strain_limit,named,named_right,value,estimate,std_err,within_95ci\n";
+  std::string csv =
+      "truth,trial_seed,replicates,model_first_seed,tests_at_strain_limit,named,named_right,value,estimate,std_err,within_95ci\n";
   int alarms = 0, none = 0;
   std::size_t at_limit = 0;
   for (const auto& t : trials) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.at_strain_limit, t.named,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.model_first_seed, t.at_strain_limit, t.named,
                        t.named_right ? 1 : 0, t.value, t.estimate, t.std_err, t.within_ci ? 1 : 0);
     if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
     at_limit += t.at_strain_limit;
   }
   const std::string md = fmt::format(
-      "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds, "
+      "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds{}, "
       "measured data on seeds 1001+ ({} per row of a trial file); alpha = {}. Rows: the hidden effect; columns: "
       "the first effect named. False alarms {}/{}. Compression tests of the trial files still hardening at the strain "
       "limit, read there (the largest stress within it): {}.\n\n{}",
       o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds,
+      o.model_seed_sets == 1 ? std::string(" (the same for every trial)")
+                             : fmt::format(" per set, {} sets (trial t on set (t - 1) mod {}: seeds 1 + k {} ..)", o.model_seed_sets,
+                                           o.model_seed_sets, o.dem.seeds),
       o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha, alarms, none,
       at_limit, dem_diagnosis::dem_confusion_markdown(trials, effects));
   OutputSet out(o.out, o.force);
@@ -193,6 +198,7 @@ void run_trials(const TrialsOptions& o) {
     return run_dem_trials(o);
   }
   if (o.replicates != 1) throw_input_error("", 0, "--replicates", "is for dem-gbm; hb-gsi's replicates come with --variants");
+  if (o.model_seed_sets != 1) throw_input_error("", 0, "--model-seed-sets", "is for dem-gbm");
   std::vector<rockmass::TrialVariant> chosen;
   const auto all = rockmass::trial_variants();
   for (const auto& name : o.variants) {
@@ -324,6 +330,10 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_option("--hidden", t->hidden, "hb-gsi: the hidden effects of the files, none among them (default: none and all)")
       ->delimiter(',');
   tr->add_option("--replicates", t->replicates, "dem-gbm: specimens per row of a trial file, each its own row (a lab's replicates)")
+      ->capture_default_str();
+  tr->add_option("--model-seed-sets", t->model_seed_sets,
+                 "dem-gbm: independent sets of --model-seeds seeds; trial t is fitted by the model on set (t - 1) mod K, "
+                 "so the false alarms are not all one draw of the model's packings (each set runs its own designs)")
       ->capture_default_str();
   tr->add_option("--sigma3-MPa", t->sigma3_MPa, "dem-gbm: the confinements of every trial file (0: UCS; tension always)")
       ->delimiter(',')

@@ -52,10 +52,10 @@ std::size_t design_size(std::size_t d) { return std::max<std::size_t>(2 * d + 2,
 // once they exist.
 void share_null_specimens(const fs::path& out, const std::string& run) {
   const auto from = out / "runs" / "null" / "specimens", to = out / "runs" / run / "specimens";
-  if (fs::exists(from) && !fs::exists(to)) {
-    fs::create_directories(to.parent_path());
-    fs::copy(from, to, fs::copy_options::recursive);
-  }
+  if (!fs::exists(from)) return;
+  fs::create_directories(to);
+  for (const auto& seed : fs::directory_iterator(from))  // per seed: another seed set adds its own
+    if (!fs::exists(to / seed.path().filename())) fs::copy(seed.path(), to / seed.path().filename(), fs::copy_options::recursive);
 }
 
 // The rows whose gap is the confined range's.
@@ -283,8 +283,10 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
     points.push_back(v);
   }
   if (!active.empty()) share_null_specimens(def_.out, s->name);  // the same packings for every model
-  if (def_.log) def_.log(fmt::format("dem-gbm: {} model, {} points x {} seeds", s->name, points.size(), def_.seeds));
-  s->evaluations = calibration::evaluate_points(s->cal, points, 0, "design", 1, def_.seeds);
+  if (def_.log)
+    def_.log(fmt::format("dem-gbm: {} model, {} points x seeds {}-{}", s->name, points.size(), def_.first_seed,
+                         def_.first_seed + def_.seeds - 1));
+  s->evaluations = calibration::evaluate_points(s->cal, points, 0, "design", def_.first_seed, def_.seeds);
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
   // Training: its own points and those of every model it contains (the effects absent there).
   auto absorb = [&](const Subspace& from) {
@@ -410,7 +412,7 @@ std::map<std::string, double> DemGbmModel::confirm(std::span<const double> param
     return e.responses;
   }
   share_null_specimens(def_.out, label);
-  return simulate(parameters, 1, def_.seeds, label);
+  return simulate(parameters, def_.first_seed, def_.seeds, label);
 }
 
 // ---------------------------------------------------------------- observations and noise
@@ -566,6 +568,8 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
 
 // ---------------------------------------------------------------- trials
 
+unsigned model_seed_first(unsigned trial, unsigned sets, unsigned n_seeds) { return 1 + (trial - 1) % sets * n_seeds; }
+
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
   if (def.trials < 1) throw_input_error("", 0, "--seeds", "at least one trial per effect");
   if (def.replicates < 1) throw_input_error("", 0, "--replicates", "at least one specimen per row");
@@ -577,13 +581,23 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
     if (!(s3 >= 0)) throw_input_error("", 0, "--sigma3-MPa", "confining stresses must not be negative, got {}", s3);
     if (s3 > 0) shape.push_back({fmt::format("triaxial sigma3={:g}", s3), "triaxial", s3, 0, 1});
   }
+  if (def.model_seed_sets < 1) throw_input_error("", 0, "--model-seed-sets", "at least one set of model seeds");
+  if (def.model_seed_sets * def.model.seeds >= 1001)
+    throw_input_error("", 0, "--model-seed-sets", "{} sets of {} model seeds reach seed 1001, where the measured files start",
+                      def.model_seed_sets, def.model.seeds);
   auto md = def.model;
   md.responses = responses_of(shape);
-  const DemGbmModel model(md);
+  // One model per seed set, the same designs on other packings; the measured files by the first.
+  std::vector<std::unique_ptr<DemGbmModel>> models;
+  for (unsigned k = 0; k < std::min(def.model_seed_sets, def.trials); ++k) {
+    md.first_seed = model_seed_first(k + 1, def.model_seed_sets, md.seeds);
+    models.push_back(std::make_unique<DemGbmModel>(md));
+  }
+  const DemGbmModel& model = *models.front();
   const std::size_t k = md.free.size() + largest_candidate(model.catalogue());
   if (shape.size() < k + 2)
     throw_input_error("", 0, "--sigma3-MPa", "{} responses cannot discriminate {} parameters: give more confinements", shape.size(), k);
-  model.build();
+  for (const auto& m : models) m->build();
   const auto given = fitting::given_parameters(model);
   std::vector<DemTrial> out;
   std::vector<std::string> truths{"none"};
@@ -634,8 +648,10 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         out.push_back(trial);
         continue;
       }
-      set_noise(model, obs);
-      const auto d = fitting::diagnose(model, obs, serial(def.diagnose));
+      const DemGbmModel& fit_model = *models[(t - 1) % models.size()];
+      trial.model_first_seed = fit_model.def().first_seed;
+      set_noise(fit_model, obs);
+      const auto d = fitting::diagnose(fit_model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
       if (truth != "none") {
@@ -648,7 +664,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         }
       }
       if (md.log)
-        md.log(fmt::format("dem-gbm trial {} {}: named {}{}", truth, t, trial.named,
+        md.log(fmt::format("dem-gbm trial {} {} (model seeds from {}): named {}{}", truth, t, trial.model_first_seed, trial.named,
                            truth == "none" ? "" : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
                                                               trial.estimate, trial.std_err)));
       out.push_back(trial);

@@ -86,6 +86,7 @@ struct DemModelDef {
   std::size_t budget = 0;                     // DEM points for the null and the round-1 candidates; 0: the minimum
   double width = 0.01, height = 0.025;        // specimens [m]
   unsigned seeds = 2;                         // replicate seeds of every point (>= 2: the scatter is estimated)
+  unsigned first_seed = 1;                    // they are first_seed .. first_seed + seeds - 1
   int jobs = 0;
   std::filesystem::path out;                  // runs/ under it
   const std::atomic<bool>* stop = nullptr;
@@ -199,14 +200,21 @@ struct DemTrialsDef {
   std::vector<double> sigma3_MPa{0, 5, 10, 20};  // 0: a UCS test; tension always
   unsigned trials = 5;                // per effect, plus as many with no effect
   unsigned replicates = 1;            // specimens per row of a trial file (a lab's replicates)
+  unsigned model_seed_sets = 1;       // independent draws of the model's packings (model_seed_first)
   fitting::DiagnoseDef diagnose{.max_rounds = 1};
 };
+
+// The model's first seed in trial t (1-based) of K sets of n seeds each: set (t - 1) mod K, seeds
+// 1 + k n .. (k + 1) n. Every model seed is a draw that all the trials on it share (their false
+// alarms are not independent on one set), so K sets give K independent draws of the model.
+unsigned model_seed_first(unsigned trial, unsigned sets, unsigned n_seeds);
 
 struct DemTrial {
   std::string truth, named;          // "none" when no effect; named "failed" when no replicate ran
   double value = 0, estimate = 0, std_err = 0;  // the effect's first parameter
   bool named_right = false, within_ci = false;
   unsigned seed = 0;                 // of the first replicate
+  unsigned model_first_seed = 1;     // the model's seeds: model_first_seed .. + its seeds - 1
   unsigned replicates = 0;           // in the trial file: a replicate whose run failed is left out
   std::size_t at_strain_limit = 0;   // its tests read at the strain limit (DemGbmModel::tests_at_strain_limit)
   std::string failure;               // the first failed replicate's error
@@ -214,7 +222,8 @@ struct DemTrial {
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
 // model does not use (trial t, replicate r of R: 1000 + (t - 1) R + r), each replicate its own row
-// of the trial file, then the diagnosis on them. The designs are built once. A replicate whose run
+// of the trial file, then the diagnosis on them by the model on trial t's seed set (its designs
+// built once per set; InputError before any run when the sets would reach seed 1001). A replicate whose run
 // fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
 // specimen that gave no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);

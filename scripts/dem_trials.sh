@@ -2,9 +2,12 @@
 # Hidden-effect trials of the DEM diagnosis (issue 12): "measured" files made by the DEM with one
 # catalogue effect on at a value the workflow is not told (seeds 1001+, which the model never
 # uses), TRIALS per effect plus TRIALS with none, then the whole workflow on each; REPLICATES
-# specimens per row of a trial file, as a lab tests them; MODEL_SEEDS seeds per design point.
-#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS]   (default 5, 5x12, 1, 2; ~15 min on 2 cores,
-#   about 3 min per extra 5 trials x replicate, the designs' ~10 min per model seed)
+# specimens per row of a trial file, as a lab tests them; MODEL_SEEDS seeds per design point;
+# MODEL_SEED_SETS independent sets of them, trial t fitted by the model on set (t - 1) mod SETS
+# (with one set every trial shares one draw of the model's packings).
+#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS]
+#   (default 5, 5x12, 1, 2, 1; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
+#   the designs' ~10 min per model seed)
 # Coarse particles (R_min 0.2 mm) and 0.8/1.6 mm grains keep a test at seconds; the base is the
 # granulated marble's boundaries with phi_b = 35 deg, c_b refitted in every model.
 # Runs are kept in runs/dem_trials/ (a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
@@ -15,16 +18,18 @@ trials=${1:-5}
 size=${2:-5x12}
 replicates=${3:-1}
 model_seeds=${4:-2}
+seed_sets=${5:-1}
 runs=runs/dem_trials
 out=reports/dem_diagnosis/trials
 [ "$replicates" = 1 ] || out=${out}_${replicates}_replicates
 [ "$model_seeds" = 2 ] || out=${out}_${model_seeds}_seeds
+[ "$seed_sets" = 1 ] || out=${out}_${seed_sets}_seed_sets
 mkdir -p "$out" "$runs"
 start=$(date +%s)
 build/gbmlab diagnose-trials --model dem-gbm --material data/dem/marble_granulated.toml \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
   --free smooth_joint.c_b_Pa=1e5:5e7 --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
-  --sigma3-MPa 0,3,10,20 --replicates "$replicates" \
+  --sigma3-MPa 0,3,10,20 --replicates "$replicates" --model-seed-sets "$seed_sets" \
   --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
-echo "gbmlab dem trials: $trials per effect, $size mm, $replicates per row, $model_seeds model seeds, $(( $(date +%s) - start )) s -> $out/"
+echo "gbmlab dem trials: $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), $(( $(date +%s) - start )) s -> $out/"

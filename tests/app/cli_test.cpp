@@ -157,6 +157,9 @@ TEST_CASE("cli: diagnose-trials --hidden none counts false alarms over the files
   const auto replicates = gbmlab("diagnose-trials --replicates 3");
   CHECK(replicates.code == 1);
   CHECK(replicates.out.find("--replicates: is for dem-gbm") != std::string::npos);
+  const auto sets = gbmlab("diagnose-trials --model-seed-sets 2");
+  CHECK(sets.code == 1);
+  CHECK(sets.out.find("--model-seed-sets: is for dem-gbm") != std::string::npos);
 }
 
 TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {

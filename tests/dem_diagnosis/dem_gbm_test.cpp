@@ -68,7 +68,20 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
   d.seeds = 2;
   d.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=1e6:5e7", d.material, d.overrides)};  // the material's 0.5 MPa is outside
   CHECK(error_of([&] { DemGbmModel m(d); }).find("outside the free bounds") != std::string::npos);
+  DemTrialsDef t;
+  t.model = tiny("dem_gbm_refusals", {"boundary_damage"});
+  t.model_seed_sets = 501;  // seeds 1-1002 would take the measured files' 1001 and 1002
+  CHECK(error_of([&] { run_dem_trials(t); }).find("reach seed 1001") != std::string::npos);
   CHECK(!std::filesystem::exists(d.out / "runs"));  // nothing ran
+}
+
+TEST_CASE("dem-gbm: trials cycle through the model's seed sets, each set its own seeds") {
+  // 3 sets of 2: trials 1, 2, 3 on seeds 1-2, 3-4, 5-6; trial 4 on 1-2 again.
+  CHECK(model_seed_first(1, 3, 2) == 1);
+  CHECK(model_seed_first(2, 3, 2) == 3);
+  CHECK(model_seed_first(3, 3, 2) == 5);
+  CHECK(model_seed_first(4, 3, 2) == 1);
+  CHECK(model_seed_first(7, 1, 4) == 1);  // one set: every trial on seeds 1-4
 }
 
 TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error naming the file") {
