@@ -158,7 +158,7 @@ void run_dem_trials(const TrialsOptions& o) {
   std::size_t at_limit = 0;
   for (const auto& t : trials) {
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.model_first_seed, t.at_strain_limit, t.named,
-                       t.named_right ? 1 : 0, t.value, t.estimate, t.std_err, t.within_ci ? 1 : 0);
+                       t.named_right ? 1 : 0, t.value, csv_number(t.estimate), csv_number(t.std_err), t.within_ci ? 1 : 0);
     if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
     at_limit += t.at_strain_limit;
   }
@@ -251,7 +251,8 @@ void run_trials(const TrialsOptions& o) {
     std::map<std::string, unsigned> seed_of;
     for (const auto& t : s.outcomes) {
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", v.name, t.truth, ++seed_of[t.truth], t.named,
-                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, t.estimate, t.std_err, t.size_z,
+                         t.named_right ? 1 : 0, t.recovered ? 1 : 0, t.value, csv_number(t.estimate), csv_number(t.std_err),
+                         csv_number(t.size_z),
                          csv_number(t.size_lrt), csv_number(t.test_power), t.set_aside, t.outlier_found ? 1 : 0);
       trials.push_back({{"truth", t.truth}, {"seed", seed_of[t.truth]}, {"named", t.named}, {"named_right", t.named_right},
                         {"recovered", t.recovered}, {"value", reports::number_or_null(t.value)},

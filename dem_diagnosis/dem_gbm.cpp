@@ -654,7 +654,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       const auto d = fitting::diagnose(fit_model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
-      if (truth != "none") {
+      if (std::find(d.added.begin(), d.added.end(), truth) != d.added.end()) {  // else its parameter was not fitted
         const auto& f = d.final_fit;
         const auto it = std::find(f.names.begin(), f.names.end(), param);
         if (it != f.names.end()) {
@@ -665,8 +665,10 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       }
       if (md.log)
         md.log(fmt::format("dem-gbm trial {} {} (model seeds from {}): named {}{}", truth, t, trial.model_first_seed, trial.named,
-                           truth == "none" ? "" : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
-                                                              trial.estimate, trial.std_err)));
+                           truth == "none"              ? ""
+                           : std::isnan(trial.estimate) ? fmt::format(" ({} = {:.3g}, not fitted)", param, trial.value)
+                                                        : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
+                                                                      trial.estimate, trial.std_err)));
       out.push_back(trial);
     }
   return out;

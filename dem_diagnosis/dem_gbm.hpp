@@ -40,6 +40,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -211,7 +212,8 @@ unsigned model_seed_first(unsigned trial, unsigned sets, unsigned n_seeds);
 
 struct DemTrial {
   std::string truth, named;          // "none" when no effect; named "failed" when no replicate ran
-  double value = 0, estimate = 0, std_err = 0;  // the effect's first parameter
+  double value = 0;                  // the hidden effect's first parameter (fit coordinates)
+  double estimate = std::numeric_limits<double>::quiet_NaN(), std_err = estimate;  // fitted; NaN when its effect was not named
   bool named_right = false, within_ci = false;
   unsigned seed = 0;                 // of the first replicate
   unsigned model_first_seed = 1;     // the model's seeds: model_first_seed .. + its seeds - 1

@@ -162,6 +162,17 @@ TEST_CASE("cli: diagnose-trials --hidden none counts false alarms over the files
   CHECK(sets.out.find("--model-seed-sets: is for dem-gbm") != std::string::npos);
 }
 
+TEST_CASE("cli: diagnose-trials writes no NaN into trials.csv: a parameter not fitted is an empty field") {
+  const auto dir = scratch("cli_trials_csv");
+  // Seed 16 of interlock at 10 % noise is a trial whose effect is not named (no standard error).
+  REQUIRE(gbmlab("diagnose-trials --variants proportional-10% --seeds 16 --out " + (dir / "t").string()).code == 0);
+  std::ifstream in(dir / "t" / "trials.csv");
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(csv.find("nan") == std::string::npos);
+  CHECK(csv.find("proportional-10%,interlock,16,none,0,0,") != std::string::npos);
+  CHECK(csv.find(",,,,,0,0\n") != std::string::npos);  // std_err, size_z, size_lrt, test_power empty
+}
+
 TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {
   const auto dir = scratch("cli_dem_gbm_refusals");
   const std::string base = "diagnose --model dem-gbm --material " GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml --out " +

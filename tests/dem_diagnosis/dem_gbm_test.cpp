@@ -173,6 +173,7 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
     throw std::runtime_error("no trial of " + truth);
   };
   CHECK(of("none").named == "none");
+  CHECK(std::isnan(of("none").estimate));  // nothing hidden, nothing fitted
   const auto damage = of("boundary_damage");
   CHECK(damage.named == "boundary_damage");
   // Recovered to within a quarter of its box (0-0.8); its 95 % interval is too narrow on so few,
