@@ -570,6 +570,10 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
 
 unsigned model_seed_first(unsigned trial, unsigned sets, unsigned n_seeds) { return 1 + (trial - 1) % sets * n_seeds; }
 
+namespace {
+constexpr unsigned kMeasuredSeedBase = 1000;  // the trial files' seeds are kMeasuredSeedBase + 1 ..; the model's stay below
+}  // namespace
+
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
   if (def.trials < 1) throw_input_error("", 0, "--seeds", "at least one trial per effect");
   if (def.replicates < 1) throw_input_error("", 0, "--replicates", "at least one specimen per row");
@@ -582,9 +586,9 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
     if (s3 > 0) shape.push_back({fmt::format("triaxial sigma3={:g}", s3), "triaxial", s3, 0, 1});
   }
   if (def.model_seed_sets < 1) throw_input_error("", 0, "--model-seed-sets", "at least one set of model seeds");
-  if (def.model_seed_sets * def.model.seeds >= 1001)
-    throw_input_error("", 0, "--model-seed-sets", "{} sets of {} model seeds reach seed 1001, where the measured files start",
-                      def.model_seed_sets, def.model.seeds);
+  if (def.model_seed_sets * def.model.seeds > kMeasuredSeedBase)
+    throw_input_error("", 0, "--model-seed-sets", "{} sets of {} model seeds reach seed {}, where the measured files start",
+                      def.model_seed_sets, def.model.seeds, kMeasuredSeedBase + 1);
   auto md = def.model;
   md.responses = responses_of(shape);
   // One model per seed set, the same designs on other packings; the measured files by the first.
@@ -624,7 +628,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       }
       std::vector<fitting::Observation> obs;
       for (unsigned rep = 1; rep <= def.replicates; ++rep) {
-        const unsigned seed = 1000 + (t - 1) * def.replicates + rep;
+        const unsigned seed = kMeasuredSeedBase + (t - 1) * def.replicates + rep;
         if (rep == 1) trial.seed = seed;
         const auto label = rep == 1 ? fmt::format("trial_{}_{}", truth, t) : fmt::format("trial_{}_{}_r{}", truth, t, rep);
         std::map<std::string, double> r;
