@@ -10,6 +10,8 @@
 #include <numeric>
 #include <set>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 
@@ -21,6 +23,49 @@ namespace gbmlab::fitting {
 namespace {
 
 constexpr std::size_t kErrorModelConstants = 2;  // sigma_abs and relative
+
+// The rows' error correlation from their shared errors, as its lower Cholesky factor; off when
+// no row shares one (the residuals are then used as they are, bit for bit).
+class Decorrelation {
+public:
+  explicit Decorrelation(std::span<const Observation> obs) {
+    if (std::all_of(obs.begin(), obs.end(), [](const Observation& o) { return o.shared.empty(); })) return;
+    const auto n = static_cast<Eigen::Index>(obs.size());
+    Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto& a = obs[static_cast<std::size_t>(i)];
+      if (!a.sigma_given)
+        throw_input_error("", a.line, "sigma", "observation '{}' shares an error with other rows: every row's sigma must be given",
+                          a.label);
+      double own = 0;
+      for (const auto& [source, sd] : a.shared) own += sd * sd;
+      if (own > a.sigma * a.sigma * (1 + 1e-9))
+        throw_input_error("", a.line, "sigma", "observation '{}': its shared errors (sd {:.4g}) exceed its sigma ({:.4g})", a.label,
+                          std::sqrt(own), a.sigma);
+      for (Eigen::Index j = 0; j < i; ++j) {
+        const auto& b = obs[static_cast<std::size_t>(j)];
+        double c = 0;
+        for (const auto& [source, sd] : a.shared)
+          for (const auto& [other, sd_other] : b.shared)
+            if (source == other) c += sd * sd_other;
+        R(i, j) = R(j, i) = c / (a.sigma * b.sigma);
+      }
+    }
+    llt_.compute(R);
+    if (llt_.info() != Eigen::Success) throw_input_error("", 0, "sigma", "the rows' shared errors give no positive definite correlation");
+    on_ = true;
+  }
+  bool on() const { return on_; }
+  void apply(std::span<double> r) const {
+    if (!on_) return;
+    Eigen::Map<Eigen::VectorXd> v(r.data(), static_cast<Eigen::Index>(r.size()));
+    llt_.matrixL().solveInPlace(v);
+  }
+
+private:
+  bool on_ = false;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
 
 // Every distinct parameter vector is evaluated once, whichever candidate or thread asks.
 class CachedModel {
@@ -96,10 +141,12 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
       if (on) varying.push_back(L.offset[e] + q);
     }
   p.n_residuals = obs.size();
-  p.residuals = [&model, obs](std::span<const double> x, std::span<double> r) {
+  const Decorrelation decorrelation(obs);
+  p.residuals = [&model, obs, &decorrelation](std::span<const double> x, std::span<double> r) {
     std::vector<double> pred;
     if (!model.predict(x, pred)) return false;
     for (std::size_t i = 0; i < obs.size(); ++i) r[i] = (pred[i] - obs[i].value) / obs[i].sigma;
+    decorrelation.apply(r);
     return true;
   };
   const FitDef def{.loss = dd.loss, .loss_scale = dd.loss_scale, .tolerance = 1e-8, .normalized_residuals = true};
@@ -135,6 +182,8 @@ double chi2_of(const FitResult& f) { return f.rss; }
 
 
 }  // namespace
+
+void decorrelate(std::span<const Observation> observations, std::span<double> r) { Decorrelation(observations).apply(r); }
 
 std::vector<double> given_parameters(const DiscrepancyModel& model) {
   std::vector<double> x;
@@ -325,6 +374,11 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
   for (const auto& o : obs)
     if (!(o.sigma > 0) || !std::isfinite(o.value))
       throw_input_error("", o.line, "sigma", "observation '{}' needs a finite value and a positive sigma", o.label);
+  // Per-row z of a fit: its residuals, or with correlated rows (whose residuals are decorrelated
+  // combinations) each row's own (prediction - value) / sigma.
+  const bool correlated = Decorrelation(obs).on();
+  if (correlated && estimated)
+    throw_input_error("", 0, "sigma", "rows that share errors need every row's sigma given (no error model is estimated with them)");
 
   // The working copy: its sigmas are refined by the error model; predictions never read them.
   std::vector<Observation> work(obs.begin(), obs.end());
@@ -387,6 +441,8 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
       d.base_where = localise(work, d.base_z, def.z_flag);
     }
     std::vector<double> z(r.null_fit.residuals.begin(), r.null_fit.residuals.end());
+    if (std::vector<double> pred; correlated && !r.null_fit.values.empty() && cached.predict(r.null_fit.values, pred))
+      for (std::size_t i = 0; i < n; ++i) z[i] = (pred[i] - work[i].value) / work[i].sigma;
     r.where = localise(work, z, def.z_flag);
     const std::size_t k_null = r.null_fit.n_free;
 

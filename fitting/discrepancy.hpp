@@ -11,7 +11,8 @@
 //     (e.g. sigma3), and its trend with x;
 //  3. fit the null model (the base with its free parameters refitted) and every candidate effect
 //     together with those free base parameters (Ceres, bounds, covariance);
-//  4. score each candidate against the null: with the given sigmas, the chi-square drop and its
+//  4. score each candidate against the null: with the given sigmas (and the rows' shared errors:
+//     the generalised chi-square), the chi-square drop and its
 //     likelihood-ratio p-value; with an estimated error model (ErrorModel), an F test with the
 //     null and the candidate both weighted by the error model refitted on the candidate's
 //     residuals (the null's own takes the effect's misfit in as noise), whose scale is the
@@ -28,6 +29,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fitting/least_squares.hpp"
@@ -47,6 +49,15 @@ struct Observation {
   bool informs_error = true;
   double min_relative = 0;   // [-]
   std::size_t line = 0;
+  // Errors this row shares with other rows, per source: this row's part of it as an sd [response
+  // units], included in sigma (one specimen tested at several confinements; a model's own packings
+  // behind all its predictions). Rows that share a source are correlated, and the fits minimise
+  // the generalised chi-square of their residuals; independent rows would count one shared draw
+  // once per row. Only for rows whose sigma is given.
+  std::vector<std::pair<std::string, double>> shared;
+  // The specimen the row was measured on when others were too (a multistage test, a virtual
+  // specimen tested at every confinement); empty: its own. Read by a model's error model.
+  std::string specimen;
 };
 
 // The measurement error of the observations that do not give theirs: sigma_i^2 = sigma_abs^2 +
@@ -194,6 +205,12 @@ std::vector<double> given_parameters(const DiscrepancyModel& model);
 
 // An observation's sigma under an error model: its own when given, else the model's at its value.
 double sigma_of(const ErrorModel& m, const Observation& o);
+
+// Normalised residuals (prediction - value) / sigma of the observations, decorrelated in place:
+// r <- L^-1 r with L L' the rows' error correlation (from `shared`), so that their sum of squares
+// is the generalised chi-square; unchanged when no row shares an error. InputError when a row's
+// shared parts exceed its sigma or its sigma is not given.
+void decorrelate(std::span<const Observation> observations, std::span<double> r);
 
 // Localisation of a residual vector (used for the base model and every null fit).
 Localisation localise(std::span<const Observation> observations, std::span<const double> z, double z_flag);

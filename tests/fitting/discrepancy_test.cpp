@@ -205,3 +205,67 @@ TEST_CASE("discrepancy: a bad row that hides an effect is set aside and the effe
   CHECK(strong.outlier_alpha == DiagnoseDef{}.outlier_alpha);  // the level the report states
   CHECK(diagnose(toy, lab_file(0.05, 1, true), without_step7).flagged.empty());
 }
+
+TEST_CASE("discrepancy: rows sharing an error are decorrelated, their chi-square the generalised one, and a shift that the "
+          "shared error explains is not named") {
+  // Two rows, sigmas 1 and 2, a shared source of sd 0.6 and 1.2: correlation 0.72 / 2 = 0.36, so
+  // for normalised residuals (1, 1) r' R^-1 r = (2 - 2 0.36) / (1 - 0.36^2).
+  std::vector<Observation> two(2);
+  two[0].sigma = 1, two[1].sigma = 2;
+  for (auto& o : two) o.sigma_given = true;
+  two[0].shared = {{"packing", 0.6}}, two[1].shared = {{"packing", 1.2}};
+  std::vector<double> r{1, 1};
+  decorrelate(two, r);
+  CHECK(r[0] * r[0] + r[1] * r[1] == approx(1.28 / (1 - 0.36 * 0.36)));
+  // No shared source: untouched, bit for bit.
+  std::vector<Observation> plain(2, two[0]);
+  for (auto& o : plain) o.shared.clear();
+  std::vector<double> same{0.3, -0.7};
+  decorrelate(plain, same);
+  CHECK(same == std::vector<double>{0.3, -0.7});
+  // A shared part larger than the row's sigma, or a shared row with no given sigma.
+  auto bad = two;
+  bad[0].shared = {{"packing", 1.5}};
+  CHECK_THROWS_WITH_AS(decorrelate(bad, r), doctest::Contains("exceed its sigma"), gbmlab::InputError);
+  bad = two;
+  bad[1].sigma_given = false;
+  CHECK_THROWS_WITH_AS(decorrelate(bad, r), doctest::Contains("must be given"), gbmlab::InputError);
+
+  // y = 2 x (held) with a candidate offset; the data are the base shifted by 1.5 sigma in every row.
+  // With independent rows the offset is named (chi-square drop 11 x 1.5^2); when the rows share an
+  // error of sd 0.9 sigma (one draw behind every row, as a model's packings) the shift is that
+  // draw's size: its generalised chi-square 1.5^2 n / (0.19 + 0.81 n) = 2.72, p 0.1, not named.
+  class Shift : public DiscrepancyModel {
+  public:
+    std::string name() const override { return "shift"; }
+    std::vector<Parameter> base_parameters() const override { return {{"b", 2.0, 0, 4, true}}; }
+    std::vector<Effect> effects() const override { return {{"offset", "a common shift", {{"c", 0.0, -5, 5, {0.5}}}}}; }
+    bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
+      for (std::size_t k = 0; k < obs.size(); ++k) out[k] = p[0] * obs[k].x + p[1];
+      return true;
+    }
+  };
+  std::vector<Observation> shifted;
+  for (int k = 0; k <= 10; ++k) {
+    Observation o;
+    o.group = "all", o.x = 1 + k, o.value = 2 * (1 + k) + 1.5, o.sigma = 1, o.sigma_given = true;
+    o.label = "x=" + std::to_string(k);
+    shifted.push_back(o);
+  }
+  const Shift model;
+  const auto independent = diagnose(model, shifted);
+  CHECK(independent.added == std::vector<std::string>{"offset"});
+  for (auto& o : shifted) o.shared = {{"one draw", 0.9}};
+  const auto shared = diagnose(model, shifted);
+  CHECK(shared.added.empty());
+  REQUIRE(shared.rounds.front().ranking.size() == 1);
+  const auto& s = shared.rounds.front().ranking.front();
+  CHECK(s.p_value > 0.05);
+  CHECK(s.delta_chi2 == approx(1.5 * 1.5 * 11 / (0.19 + 0.81 * 11)).epsilon(1e-4));
+  CHECK(independent.rounds.front().ranking.front().delta_chi2 == approx(1.5 * 1.5 * 11).epsilon(1e-4));
+  CHECK(s.fit.value("offset.c") == approx(1.5).epsilon(1e-4));  // the same shift, judged by other noise
+  // The per-row z stay each row's own (prediction - value) / sigma.
+  CHECK(shared.base_z.front() == approx(-1.5));
+  REQUIRE(!shared.rounds.front().where.groups.empty());
+  CHECK(shared.rounds.front().where.groups.front().mean_z == approx(-1.5));
+}
