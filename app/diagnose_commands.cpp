@@ -27,7 +27,7 @@ struct DemOptions {
   std::string material, size_mm = "10x25";
   std::vector<std::string> free, set;
   std::size_t budget = 0, max_confinements = 4;
-  unsigned seeds = 2;
+  unsigned seeds = 2, scatter_seeds = 8;
   int rounds = 1, jobs = 0;
 };
 
@@ -52,7 +52,7 @@ dem_diagnosis::DemModelDef dem_model_def(const DemOptions& o, const std::vector<
   d.overrides = o.set;
   for (const auto& f : o.free.empty() ? kDemFree : o.free) d.free.push_back(calibration::parse_free_key(f, d.material, d.overrides));
   d.effects = effects;
-  d.budget = o.budget, d.seeds = o.seeds, d.jobs = o.jobs;
+  d.budget = o.budget, d.seeds = o.seeds, d.scatter_seeds = o.scatter_seeds, d.jobs = o.jobs;
   std::tie(d.width, d.height) = parse_size_mm(o.size_mm, "--size-mm");
   d.out = out;
   d.stop = stop;
@@ -278,6 +278,10 @@ void add_dem_options(CLI::App* c, DemOptions& o, bool seeds_flag) {
   c->add_option("--budget", o.budget, "dem-gbm: DEM points for the null and the candidates (default: the minimum)");
   c->add_option("--size-mm", o.size_mm, "dem-gbm: specimens WIDTHxHEIGHT")->capture_default_str();
   c->add_option(seeds_flag ? "--seeds,--model-seeds" : "--model-seeds", o.seeds, "dem-gbm: replicate seeds of every point (>= 2: their scatter is the noise)")
+      ->capture_default_str();
+  c->add_option("--scatter-seeds", o.scatter_seeds,
+                "dem-gbm: further seeds of the material as given, whose packings (with the model's) give the seed-to-seed "
+                "scatter and its correlation between tests")
       ->capture_default_str();
   c->add_option("--max-confinements", o.max_confinements, "dem-gbm: triaxial levels simulated, spread over the file's")
       ->capture_default_str();

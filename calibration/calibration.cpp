@@ -346,6 +346,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
       for (double x : v) mean += x / static_cast<double>(v.size());
       for (double x : v) ss += (x - mean) * (x - mean);
       e.responses[t.name] = mean;
+      e.by_seed[t.name] = v;
       e.spread[t.name] = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0;
       if (!std::isfinite(mean)) e.ok = false, e.error = "a response is not finite";
       if (t.reported) continue;

@@ -114,6 +114,7 @@ struct Evaluation {
   std::vector<double> values;                // free-key values
   std::map<std::string, double> responses;   // target name -> mean over seeds
   std::map<std::string, double> spread;      // sample sd over seeds (0 with one)
+  std::map<std::string, std::vector<double>> by_seed;  // per seed, in seed order (their covariances)
   double worst = 0;                          // max |response - target| / tolerance
   double objective = 0;                      // sum ((response - target) / tolerance)^2
   bool ok = true;

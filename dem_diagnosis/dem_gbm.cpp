@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -158,12 +159,16 @@ struct DemGbmModel::Subspace {
   std::vector<std::map<std::string, double>> trained_y;
   std::vector<fitting::GaussianProcess> gp;     // per response
   std::string name;
+  std::vector<calibration::Evaluation> scatter;  // the null's: the material as given, one per scatter seed
 };
 
 DemGbmModel::DemGbmModel(DemModelDef def) : def_(std::move(def)) {
   if (def_.free.empty()) throw_input_error("", 0, "--free", "no free base key: the null model needs its refitted parameters");
   if (def_.seeds < 2)
     throw_input_error("", 0, "--seeds", "at least 2: the seed-to-seed scatter (the noise of a simulated response) is estimated from them");
+  if (def_.seeds + def_.scatter_seeds < 4)
+    throw_input_error("", 0, "--scatter-seeds", "{} packings with the model's {} seeds: at least 4 are needed to estimate their scatter",
+                      def_.seeds + def_.scatter_seeds, def_.seeds);
   if (def_.responses.empty()) throw_input_error("", 0, "--measured", "no response to simulate");
   effects_ = dem_effects(def_.material, def_.overrides, def_.effects);
   if (effects_.empty()) throw_input_error("", 0, "--effects", "no candidate effect");
@@ -287,6 +292,20 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
     def_.log(fmt::format("dem-gbm: {} model, {} points x seeds {}-{}", s->name, points.size(), def_.first_seed,
                          def_.first_seed + def_.seeds - 1));
   s->evaluations = calibration::evaluate_points(s->cal, points, 0, "design", def_.first_seed, def_.seeds);
+  if (active.empty() && def_.scatter_seeds > 0) {
+    auto cal = s->cal;
+    cal.out = def_.out / "runs" / "scatter";
+    const unsigned first = scatter_first_seed(def_);
+    if (def_.log)
+      def_.log(fmt::format("dem-gbm: the material as given on seeds {}-{} (the seed-to-seed scatter)", first, first + def_.scatter_seeds - 1));
+    // One evaluation per seed, so that a packing whose test fails (a servo that does not settle)
+    // leaves the sample, not the diagnosis.
+    for (unsigned k = 0; k < def_.scatter_seeds && !(def_.stop && def_.stop->load()); ++k) {
+      auto e = calibration::evaluate_points(cal, {points.front()}, 0, "scatter", first + k, 1).front();
+      if (!e.ok && def_.log) def_.log(fmt::format("dem-gbm: scatter seed {} left out: {}", first + k, e.error));
+      s->scatter.push_back(std::move(e));
+    }
+  }
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
   // Training: its own points and those of every model it contains (the effects absent there).
   auto absorb = [&](const Subspace& from) {
@@ -343,6 +362,8 @@ std::size_t DemGbmModel::tests_at_strain_limit() const {
   std::size_t n = 0;
   for (const auto& [a, s] : subspaces_)
     for (const auto& e : s->evaluations) n += e.at_strain_limit;
+  if (const auto it = subspaces_.find({}); it != subspaces_.end())
+    for (const auto& e : it->second->scatter) n += e.at_strain_limit;
   return n + simulated_at_limit_;
 }
 
@@ -362,18 +383,62 @@ bool DemGbmModel::predict(std::span<const fitting::Observation> observations, st
   return true;
 }
 
+namespace {
+// Per response, its values on every packing of the material as given: the null design's first
+// point (the model's seeds) and the scatter run.
+std::map<std::string, std::vector<double>> scatter_values(const calibration::Evaluation& given,
+                                                          const std::vector<calibration::Evaluation>& scatter) {
+  std::map<std::string, std::vector<double>> v;
+  auto add = [&](const calibration::Evaluation& e) {
+    if (e.ok)
+      for (const auto& [name, by_seed] : e.by_seed) v[name].insert(v[name].end(), by_seed.begin(), by_seed.end());
+  };
+  add(given);
+  for (const auto& e : scatter) add(e);
+  return v;
+}
+double mean_of(const std::vector<double>& x) {
+  double m = 0;
+  for (double v : x) m += v / static_cast<double>(x.size());
+  return m;
+}
+}  // namespace
+
+std::size_t DemGbmModel::scatter_sample() const {
+  const auto& s = subspace({});
+  const auto v = scatter_values(s.evaluations.front(), s.scatter);
+  return v.empty() ? 0 : v.begin()->second.size();
+}
+
 std::map<std::string, double> DemGbmModel::seed_cv() const {
   const auto& s = subspace({});
   std::map<std::string, double> sum;
   std::map<std::string, std::size_t> n;
-  for (const auto& e : s.evaluations) {
-    if (!e.ok) continue;
-    for (const auto& [name, mean] : e.responses)
-      if (mean != 0) sum[group_of(name)] += std::pow(e.spread.at(name) / mean, 2), ++n[group_of(name)];
+  for (const auto& [name, x] : scatter_values(s.evaluations.front(), s.scatter)) {
+    const double m = mean_of(x);
+    if (x.size() < 2 || m == 0) continue;
+    double ss = 0;
+    for (double v : x) ss += (v - m) * (v - m);
+    sum[group_of(name)] += ss / static_cast<double>(x.size() - 1) / (m * m), ++n[group_of(name)];
   }
   std::map<std::string, double> cv;
   for (const auto& [g, v] : sum) cv[g] = std::sqrt(v / static_cast<double>(n[g]));
   return cv;
+}
+
+std::map<std::string, std::map<std::string, double>> DemGbmModel::seed_correlation() const {
+  const auto& s = subspace({});
+  const auto values = scatter_values(s.evaluations.front(), s.scatter);
+  std::map<std::string, std::map<std::string, double>> rho;
+  for (const auto& [a, x] : values)
+    for (const auto& [b, y] : values) {
+      const double mx = mean_of(x), my = mean_of(y);
+      double sxy = 0, sxx = 0, syy = 0;
+      for (std::size_t k = 0; k < x.size(); ++k)
+        sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx), syy += (y[k] - my) * (y[k] - my);
+      rho[a][b] = a == b ? 1 : sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0;
+    }
+  return rho;
 }
 
 std::map<std::string, double> DemGbmModel::surrogate_error() const {
@@ -455,20 +520,63 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
   return out;
 }
 
+namespace {
+// Loadings of unit-variance factors per response whose products give the correlation between
+// responses: rho = F F' from its eigenvectors, the smallest eigenvalues held at 1 % of the largest
+// (an estimate from few packings may be nearly singular) and each row rescaled to unit norm.
+std::map<std::string, std::vector<double>> correlation_factors(const std::map<std::string, std::map<std::string, double>>& rho) {
+  std::vector<std::string> names;
+  for (const auto& [name, row] : rho) names.push_back(name);
+  const auto n = static_cast<Eigen::Index>(names.size());
+  Eigen::MatrixXd R(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto& row = rho.at(names[static_cast<std::size_t>(i)]);
+      const auto it = row.find(names[static_cast<std::size_t>(j)]);
+      R(i, j) = it != row.end() ? it->second : (i == j ? 1 : 0);
+    }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
+  const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.01 * eig.eigenvalues().maxCoeff());
+  Eigen::MatrixXd F = eig.eigenvectors() * lambda.cwiseSqrt().asDiagonal();
+  std::map<std::string, std::vector<double>> out;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double norm = F.row(i).norm();
+    auto& f = out[names[static_cast<std::size_t>(i)]];
+    for (Eigen::Index k = 0; k < n; ++k) f.push_back(F(i, k) / norm);
+  }
+  return out;
+}
+}  // namespace
+
 void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations) {
   const auto cv = model.seed_cv();
   const auto loo = model.surrogate_error();
-  std::map<std::string, double> rows;  // per response: its replicates share the model's error
-  for (const auto& o : observations) ++rows[response_name(o)];
+  const auto factors = correlation_factors(model.seed_correlation());
+  // cv^2 is estimated on nu = packings - 1 degrees of freedom: a new draw is then Student-t, whose
+  // variance is nu / (nu - 2) times the estimate (x1.29 at 10 packings); the plug-in estimate
+  // alone names effects in a low draw of the scatter.
+  const double nu = static_cast<double>(model.scatter_sample()) - 1;
+  if (nu <= 2)
+    throw NumericalFailure(fmt::format("dem-gbm: {} packings of the material as given ran; at least 4 are needed to estimate their scatter",
+                                       model.scatter_sample()));
+  const double inflation = std::sqrt(nu / (nu - 2));
   for (auto& o : observations) {
     const double lab = o.sigma_given ? o.sigma : 0;
-    const double c = cv.count(o.group) ? cv.at(o.group) : 0;
+    const double c = (cv.count(o.group) ? cv.at(o.group) : 0) * inflation;
     const double y = std::abs(o.value);
     const auto name = response_name(o);
-    const double model_var = std::pow(c * y, 2) / model.def().seeds + std::pow(loo.at(name), 2);
-    const double var = std::pow(c * y, 2) + rows.at(name) * model_var + lab * lab;
+    const double specimen = c * y, packings = specimen / std::sqrt(static_cast<double>(model.def().seeds));
+    const double var = specimen * specimen + packings * packings + std::pow(loo.at(name), 2) + lab * lab;
     o.sigma = std::max(std::sqrt(var), 1e-3 * y + 1e-6);
     o.sigma_given = true;
+    o.shared.clear();
+    o.shared.emplace_back("surrogate " + name, loo.at(name));
+    const auto f = factors.find(name);
+    if (f == factors.end()) continue;  // a response no design point has two seeds of
+    for (std::size_t k = 0; k < f->second.size(); ++k) {
+      o.shared.emplace_back(fmt::format("model packings {}", k), packings * f->second[k]);
+      if (!o.specimen.empty()) o.shared.emplace_back(fmt::format("specimen {} {}", o.specimen, k), specimen * f->second[k]);
+    }
   }
 }
 
@@ -490,7 +598,7 @@ fitting::DiagnoseDef serial(fitting::DiagnoseDef d) {
 }
 
 // RMS of (response - measured) over every row and over the triaxial rows above the threshold, and
-// the sum of squared normalised residuals (what the fits minimise: rows of small noise count).
+// the generalised chi-square the fits minimise (rows of small or shared noise weigh less).
 Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<double>& before,
              const std::vector<double>& after, double confined_threshold_MPa) {
   Gaps g;
@@ -499,13 +607,21 @@ Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<dou
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const double b = std::pow(before[i] - obs[i].value, 2), a = std::pow(after[i] - obs[i].value, 2);
     b_all += b, a_all += a;
-    g.chi2_before += b / (obs[i].sigma * obs[i].sigma), g.chi2_after += a / (obs[i].sigma * obs[i].sigma);
     if (confined(obs[i], confined_threshold_MPa)) b_conf += b, a_conf += a, ++n_conf;
   }
   if (n_conf) {
     g.confined_before_MPa = std::sqrt(b_conf / static_cast<double>(n_conf));
     g.confined_after_MPa = std::sqrt(a_conf / static_cast<double>(n_conf));
   }
+  auto chi2 = [&](const std::vector<double>& responses) {
+    std::vector<double> r(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) r[i] = (responses[i] - obs[i].value) / obs[i].sigma;
+    fitting::decorrelate(obs, r);
+    double ss = 0;
+    for (double x : r) ss += x * x;
+    return ss;
+  };
+  g.chi2_before = chi2(before), g.chi2_after = chi2(after);
   g.before_MPa = std::sqrt(b_all / static_cast<double>(obs.size()));
   g.after_MPa = std::sqrt(a_all / static_cast<double>(obs.size()));
   return g;
@@ -535,6 +651,8 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   out.diagnosis = fitting::diagnose(model, out.observations, serial(def.diagnose));
   out.catalogue = model.catalogue();
   out.seed_cv = model.seed_cv();
+  out.seed_correlation = model.seed_correlation();
+  out.scatter_sample = model.scatter_sample();
   out.surrogate_error_MPa = model.surrogate_error();
   out.final_overrides = model.overrides_of(out.diagnosis.final_fit.values);
   double ucs = 0;
@@ -567,6 +685,8 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
 }
 
 // ---------------------------------------------------------------- trials
+
+unsigned scatter_first_seed(const DemModelDef& def) { return 100001 + (def.first_seed - 1) * def.scatter_seeds; }
 
 unsigned model_seed_first(unsigned trial, unsigned sets, unsigned n_seeds) { return 1 + (trial - 1) % sets * n_seeds; }
 
@@ -644,6 +764,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         ++trial.replicates;
         for (auto o : shape) {
           o.value = r.at(response_name(o));
+          o.specimen = std::to_string(seed);  // one packing tested at every confinement
           obs.push_back(o);
         }
       }

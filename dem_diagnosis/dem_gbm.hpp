@@ -15,15 +15,20 @@
 // a Sobol design over its parameters (the null's points, with the effect absent, join every
 // candidate's), each point a suite on the same specimens and seeds (common random numbers),
 // Gaussian processes of every response. The noise of an observation is estimated, not assumed:
-// sd^2 = (cv y)^2 + n ((cv y)^2 / n_seeds + sd_surrogate^2) + sd_lab^2, with cv the seed-to-seed
-// coefficient of variation pooled per test kind over the null design's replicate seeds (the
-// measured specimen is one draw of that scatter), n_seeds the model's seeds, sd_surrogate the RMS
+// sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2, with cv the seed-to-seed
+// coefficient of variation per test kind over the material as given on the model's seeds and the
+// scatter seeds (independent packings; the measured specimen is one draw of that scatter; its
+// square times nu / (nu - 2), the variance of a Student-t of the estimate's nu dof), n_seeds the model's seeds, sd_surrogate the RMS
 // leave-one-out error of that response's surrogates over every model built (where the surrogate
-// has not seen a run), and sd_lab a row's sigma1_sd_MPa. The model's prediction errs by one error
-// shared by the n rows of a response (replicates): its packings' draw (every design point runs the
-// same seeds, so the leave-one-out error cannot see it) and its surrogate's. n times their
-// variance per row gives the rows' mean its true weight, 1 / ((cv y)^2 / n + (cv y)^2 / n_seeds +
-// sd_surrogate^2); independent rows would let replicates average the model's error away.
+// has not seen a run), and sd_lab a row's sigma1_sd_MPa. Two of these errors are shared between
+// rows (fitting::Observation::shared), so the fits weigh the rows by their generalised chi-square:
+// the model's packings (every design point runs the same seeds, so the leave-one-out error cannot
+// see their draw) are one draw behind every prediction, correlated between responses as the seeds
+// are (seed_correlation: a strong packing is strong at every confinement), and a surrogate's error
+// is shared by the replicate rows of its response. Rows measured on one specimen (Observation::
+// specimen: a virtual specimen tested at every confinement) share its draw in the same way.
+// Independent rows would let replicates average the model's error away, and would count one
+// packing's draw once per confinement, as if it were a trend with sigma3.
 // Every test of every point is kept on disk
 // (calibration::evaluate_points): an interrupted diagnosis resumes without redoing a run.
 //
@@ -88,11 +93,19 @@ struct DemModelDef {
   double width = 0.01, height = 0.025;        // specimens [m]
   unsigned seeds = 2;                         // replicate seeds of every point (>= 2: the scatter is estimated)
   unsigned first_seed = 1;                    // they are first_seed .. first_seed + seeds - 1
+  // The material as given also runs on this many further seeds (scatter_first_seed()): with the
+  // model's own, the independent packings whose spread is the seed-to-seed scatter. The design
+  // points all run the model's seeds, so their spread is one draw of it however many points.
+  unsigned scatter_seeds = 8;
   int jobs = 0;
   std::filesystem::path out;                  // runs/ under it
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;
 };
+
+// The first of the scatter seeds, far from the model's and the measured files' (1001+):
+// 100001 + (first_seed - 1) scatter_seeds, so that seed sets of a trial run never share one.
+unsigned scatter_first_seed(const DemModelDef& def);
 
 // Points per design of d parameters: max(2 d + 2, 6); the budget must hold them all.
 std::size_t minimum_budget(std::size_t base_keys, const std::vector<DemEffect>& effects);
@@ -111,9 +124,14 @@ public:
 
   // Runs the designs of the null and of every single candidate (the diagnosis' first round).
   void build() const;
-  // Seed-to-seed coefficient of variation per test kind (tension | ucs | triaxial), pooled over
-  // the null design; and per response the RMS leave-one-out error of the surrogates built so far.
+  // The seed-to-seed scatter, from the material as given on the model's seeds and the scatter
+  // seeds: its coefficient of variation per test kind (tension | ucs | triaxial; the mean of the
+  // kind's responses' cv^2), and between responses the correlation of the packings' deviations
+  // (one packing is strong or weak in every test). Per response, the RMS leave-one-out error of
+  // the surrogates built so far.
   std::map<std::string, double> seed_cv() const;
+  std::map<std::string, std::map<std::string, double>> seed_correlation() const;
+  std::size_t scatter_sample() const;  // packings behind them
   std::map<std::string, double> surrogate_error() const;
   // A vector of values (base keys then effect parameters, as in the parameter vector) as the
   // material overrides it stands for.
@@ -158,7 +176,7 @@ struct DemDiagnoseDef {
 struct Gaps {
   double before_MPa = 0, after_MPa = 0;                    // RMS of response - measured over every row
   double confined_before_MPa = 0, confined_after_MPa = 0;  // ... over the triaxial rows above the threshold
-  double chi2_before = 0, chi2_after = 0;                  // sum of z^2 with the sigmas the tests used [-]
+  double chi2_before = 0, chi2_after = 0;                  // generalised chi-square with the noise the tests used [-]
   double confined_shrink() const { return confined_before_MPa > 0 ? 1 - confined_after_MPa / confined_before_MPa : 0; }
 };
 
@@ -168,6 +186,8 @@ struct DemDiagnosis {
   fitting::Diagnosis diagnosis;
   std::vector<DemEffect> catalogue;
   std::map<std::string, double> seed_cv;
+  std::map<std::string, std::map<std::string, double>> seed_correlation;
+  std::size_t scatter_sample = 0;  // packings of the material as given they come from
   std::map<std::string, double> surrogate_error_MPa;  // per response
   std::vector<std::string> final_overrides;  // the final model as material overrides
   double ucs_MPa = 0, confined_threshold_MPa = 0;

@@ -71,8 +71,10 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"points", points},
           {"rows_not_simulated", r.not_simulated},
           {"noise",
-           {{"form", "sd^2 = (cv y)^2 + n ((cv y)^2 / n_seeds + sd_surrogate^2) + sd_lab^2: cv pooled per test kind over the null design's seeds, sd_surrogate the RMS leave-one-out error of the surrogates; the model's error (its n_seeds packings, its surrogate) is shared by the n rows of a response"},
+           {{"form", "sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2: cv per test kind over the material as given on scatter_packings independent packings (the model's seeds and the scatter seeds), sd_surrogate the RMS leave-one-out error of the surrogates; shared between rows (generalised chi-square): the model's packings by every row, correlated between responses as seed_correlation, a surrogate's error by the rows of its response, a specimen's draw by its rows"},
             {"seed_cv", r.seed_cv},
+            {"seed_correlation", r.seed_correlation},
+            {"scatter_packings", r.scatter_sample},
             {"surrogate_error_MPa", r.surrogate_error_MPa},
             {"seeds", r.seeds}}},
           {"dem_points", r.dem_points},
@@ -90,7 +92,7 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                                           : std::string();
   out += d.added.empty()
              ? "**No mechanism added: " + d.verdict + "**\n\n"
-             : fmt::format("**Added {}: sum of z^2 {} -> {}; RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %){}.**\n\n",
+             : fmt::format("**Added {}: chi-square {} -> {}; RMS gap {} -> {} MPa; confined range {} -> {} MPa ({:+.0f} %){}.**\n\n",
                            fmt::join(d.added, ", "), g4(gap.chi2_before), g4(gap.chi2_after), g4(gap.before_MPa),
                            g4(gap.after_MPa), g4(gap.confined_before_MPa), g4(gap.confined_after_MPa),
                            -100 * gap.confined_shrink(), by_dem);
@@ -98,13 +100,14 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";
   out += fmt::format("{} DEM points ({} seeds each, {:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
-                     "of variation {}) of the measured specimen and of the model's mean over its seeds, the surrogates' "
-                     "leave-one-out error and a row's sigma1_sd_MPa.\n\n",
+                     "of variation {}, from {} packings of the material as given) of the measured specimen and of the model's mean over its seeds, the surrogates' "
+                     "leave-one-out error and a row's sigma1_sd_MPa; the model's seeds are one draw behind every row, "
+                     "correlated between tests as one packing's are (the chi-square is the generalised one).\n\n",
                      r.dem_points, r.seeds, r.wall_seconds, [&] {
                        std::string s;
                        for (const auto& [g, cv] : r.seed_cv) s += fmt::format("{}{} {:.1f} %", s.empty() ? "" : ", ", g, 100 * cv);
                        return s;
-                     }());
+                     }(), r.scatter_sample);
   if (r.tests_at_strain_limit)
     out += fmt::format("{} compression tests were still hardening at the strain limit: their strength is the largest "
                        "stress within it.\n\n",
@@ -115,12 +118,12 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   out += fmt::format("| all simulated rows (MPa) | {} | {} |\n", g4(r.surrogate.before_MPa), g4(r.surrogate.after_MPa));
   out += fmt::format("| confined, sigma3 > {} MPa (n = {}) | {} | {} |\n", g4(r.confined_threshold_MPa), r.confined_n,
                      g4(r.surrogate.confined_before_MPa), g4(r.surrogate.confined_after_MPa));
-  out += fmt::format("| sum of z^2 over the rows | {} | {} |\n", g4(r.surrogate.chi2_before), g4(r.surrogate.chi2_after));
+  out += fmt::format("| chi-square over the rows (generalised) | {} | {} |\n", g4(r.surrogate.chi2_before), g4(r.surrogate.chi2_after));
   if (confirmed(r)) {
     out += fmt::format("| run by the DEM: all simulated rows (MPa) | {} | {} |\n", g4(r.dem.before_MPa), g4(r.dem.after_MPa));
     out += fmt::format("| run by the DEM: confined (MPa) | {} | {} ({:+.0f} %) |\n", g4(r.dem.confined_before_MPa),
                        g4(r.dem.confined_after_MPa), -100 * r.dem.confined_shrink());
-    out += fmt::format("| run by the DEM: sum of z^2 | {} | {} |\n\n", g4(r.dem.chi2_before), g4(r.dem.chi2_after));
+    out += fmt::format("| run by the DEM: chi-square (generalised) | {} | {} |\n\n", g4(r.dem.chi2_before), g4(r.dem.chi2_after));
     out += fmt::format("Before and after: the base as given and the final fit. The first rows are the surrogates' "
                        "predictions; the \"run by the DEM\" rows are DEM suites at those two points on the model's {} seeds "
                        "and specimens. z uses each row's sigma below; the RMS gaps in MPa weigh every row alike, so a "

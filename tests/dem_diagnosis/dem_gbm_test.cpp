@@ -48,7 +48,8 @@ DemModelDef tiny(const std::string& out, const std::vector<std::string>& effects
 }
 }  // namespace
 
-TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too small a budget or one seed are errors before any run") {
+TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too small a budget, one seed or too few packings are "
+          "errors before any run") {
   CHECK(error_of([] { dem_effects(kGranulated, {}, {"asperity_magic"}); }).find("not in the dem-gbm catalogue") != std::string::npos);
   CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.roughness.i_deg=10"}, {"boundary_roughness"}); })
             .find("rough already") != std::string::npos);
@@ -65,7 +66,9 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
   CHECK(minimum_budget(1, dem_effects(kGranulated, kCoarse, {"boundary_damage", "boundary_friction"})) == 18);
   d.budget = 0, d.seeds = 1;
   CHECK(error_of([&] { DemGbmModel m(d); }).find("at least 2") != std::string::npos);
-  d.seeds = 2;
+  d.seeds = 2, d.scatter_seeds = 1;  // 3 packings: too few for their scatter
+  CHECK(error_of([&] { DemGbmModel m(d); }).find("at least 4 are needed") != std::string::npos);
+  d.scatter_seeds = 8;
   d.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=1e6:5e7", d.material, d.overrides)};  // the material's 0.5 MPa is outside
   CHECK(error_of([&] { DemGbmModel m(d); }).find("outside the free bounds") != std::string::npos);
   DemTrialsDef t;
@@ -73,6 +76,15 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
   t.model_seed_sets = 501;  // seeds 1-1002 would take the measured files' 1001 and 1002
   CHECK(error_of([&] { run_dem_trials(t); }).find("reach seed 1001") != std::string::npos);
   CHECK(!std::filesystem::exists(d.out / "runs"));  // nothing ran
+}
+
+TEST_CASE("dem-gbm: the scatter seeds of one seed set never meet another's, the model's or the measured files'") {
+  DemModelDef d;
+  d.seeds = 2, d.scatter_seeds = 8;
+  d.first_seed = 1;
+  CHECK(scatter_first_seed(d) == 100001);
+  d.first_seed = model_seed_first(2, 5, 2);  // the second set: seeds 3-4
+  CHECK(scatter_first_seed(d) == 100017);    // after the first set's 100001-100008
 }
 
 TEST_CASE("dem-gbm: trials cycle through the model's seed sets, each set its own seeds") {
@@ -195,6 +207,20 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
     if (e.name == "boundary_damage") hidden[at] = damage.value;
     at += e.parameters.size();
   }
+  // The scatter: the material as given on the model's 2 seeds and 8 more (100001-100008, kept by
+  // the trial), less any whose test failed; one packing's deviations correlate between tests.
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "scatter" / "evaluations" / "e000" / "seed100008" / "ucs" / "summary.json"));
+  CHECK(model.scatter_sample() >= 8);
+  CHECK(model.scatter_sample() <= 10);
+  const auto rho = model.seed_correlation();
+  REQUIRE(rho.size() == 4);
+  for (const auto& [a, row] : rho)
+    for (const auto& [b, v] : row) {
+      CHECK(v == approx(rho.at(b).at(a)));
+      CHECK(std::abs(v) <= 1 + 1e-12);
+      if (a == b) CHECK(v == 1);
+    }
+  MESSAGE("seed correlation sigma1@3 - sigma1@10: ", rho.at("sigma1_MPa@3").at("sigma1_MPa@10"), ", cv triaxial ", model.seed_cv().at("triaxial"));
   const auto r = model.simulate(hidden, damage.seed, 1, "trial_boundary_damage_1");  // kept by the trial
   const auto lab = rockmass::parse_lab_csv(
       fmt::format("test,sigma3_MPa,sigma1_MPa\ntension,{},0\nucs,0,{}\ntriaxial,3,{}\ntriaxial,10,{}\n", -r.at("sigma_t_MPa"),
@@ -210,15 +236,15 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "confirm_base"));
   CHECK(std::filesystem::exists(t.model.out / "runs" / "confirm_final" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
   CHECK(d.dem_base_responses.front() == approx(model.confirm(fitting::given_parameters(model), "unused").at("sigma_t_MPa")));
-  // Run by the DEM, the final fit is nearer the data than the base in the fit's own measure (z^2
-  // with each row's noise), and on the row damage acts on: the tensile strength comes down to the
+  // Run by the DEM, the final fit is nearer the data than the base in the fit's own measure (the
+  // generalised chi-square with the rows' noise), and on the row damage acts on: the tensile strength comes down to the
   // damaged specimen's. (The RMS gap in MPa need not shrink: it is dominated by the confined rows'
   // seed scatter, which no effect here explains.)
   CHECK(d.dem.chi2_after < d.dem.chi2_before);
   REQUIRE(d.observations.front().group == "tension");
   const double measured_sigma_t = d.observations.front().value;
   CHECK(std::abs(d.dem_final_responses.front() - measured_sigma_t) < std::abs(d.dem_base_responses.front() - measured_sigma_t));
-  MESSAGE("run by the DEM: sum z^2 ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
+  MESSAGE("run by the DEM: chi-square ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
           d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
           " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
 }
