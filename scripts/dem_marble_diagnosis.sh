@@ -5,7 +5,8 @@
 # model, against data/lab/wombeyan_granulated.csv (tension, UCS, 4 of its confinements); candidates:
 # the rough-boundary law and the paper's apparent friction.
 #   scripts/dem_marble_diagnosis.sh [SIZE_MM] [EFFECTS]   (default 10x25, the calibration's size and
-#   seeds, and boundary_roughness,boundary_friction: 20 DEM points x 2 seeds x 6 tests, ~1 h on 2 cores)
+#   seeds, and boundary_roughness,boundary_friction: 20 DEM points x 2 seeds x 6 tests, ~1 h on 2 cores,
+#   and the material as given on 8 scatter seeds, ~15 min more)
 # Runs are kept in runs/dem_marble_SIZE/ (a rerun resumes); the report -> reports/dem_diagnosis/marble_SIZE/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

@@ -7,7 +7,7 @@
 # (with one set every trial shares one draw of the model's packings).
 #   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS]
 #   (default 5, 5x12, 1, 2, 1; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
-#   the designs' 3-6 min per new model seed)
+#   the designs' 3-6 min per new model seed, ~1.5 min per set for its 8 scatter seeds)
 # Coarse particles (R_min 0.2 mm) and 0.8/1.6 mm grains keep a test at seconds; the base is the
 # granulated marble's boundaries with phi_b = 35 deg, c_b refitted in every model.
 # Runs are kept in runs/dem_trials/ (a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
