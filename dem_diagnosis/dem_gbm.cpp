@@ -572,7 +572,7 @@ void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& obse
     o.shared.clear();
     o.shared.emplace_back("surrogate " + name, loo.at(name));
     const auto f = factors.find(name);
-    if (f == factors.end()) continue;  // a response no design point has two seeds of
+    if (f == factors.end()) continue;  // a response the scatter sample lacks
     for (std::size_t k = 0; k < f->second.size(); ++k) {
       o.shared.emplace_back(fmt::format("model packings {}", k), packings * f->second[k]);
       if (!o.specimen.empty()) o.shared.emplace_back(fmt::format("specimen {} {}", o.specimen, k), specimen * f->second[k]);
