@@ -298,13 +298,18 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
     const unsigned first = scatter_first_seed(def_);
     if (def_.log)
       def_.log(fmt::format("dem-gbm: the material as given on seeds {}-{} (the seed-to-seed scatter)", first, first + def_.scatter_seeds - 1));
-    // One evaluation per seed, so that a packing whose test fails (a servo that does not settle)
-    // leaves the sample, not the diagnosis.
-    for (unsigned k = 0; k < def_.scatter_seeds && !(def_.stop && def_.stop->load()); ++k) {
-      auto e = calibration::evaluate_points(cal, {points.front()}, 0, "scatter", first + k, 1).front();
-      if (!e.ok && def_.log) def_.log(fmt::format("dem-gbm: scatter seed {} left out: {}", first + k, e.error));
-      s->scatter.push_back(std::move(e));
-    }
+    // All seeds as one batch (every test concurrent); when a test fails (a servo that does not
+    // settle), one evaluation per seed on the kept tests, so that its packing leaves the sample,
+    // not the diagnosis.
+    auto all = calibration::evaluate_points(cal, {points.front()}, 0, "scatter", first, def_.scatter_seeds).front();
+    if (all.ok)
+      s->scatter.push_back(std::move(all));
+    else
+      for (unsigned k = 0; k < def_.scatter_seeds && !(def_.stop && def_.stop->load()); ++k) {
+        auto e = calibration::evaluate_points(cal, {points.front()}, 0, "scatter", first + k, 1).front();
+        if (!e.ok && def_.log) def_.log(fmt::format("dem-gbm: scatter seed {} left out: {}", first + k, e.error));
+        s->scatter.push_back(std::move(e));
+      }
   }
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
   // Training: its own points and those of every model it contains (the effects absent there).
