@@ -559,7 +559,7 @@ void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& obse
   const auto factors = correlation_factors(model.seed_correlation());
   // cv^2 is estimated on nu = packings - 1 degrees of freedom: a new draw is then Student-t, whose
   // variance is nu / (nu - 2) times the estimate (x1.29 at 10 packings); the plug-in estimate
-  // alone names effects in a low draw of the scatter.
+  // alone is overconfident on few packings.
   const double nu = static_cast<double>(model.scatter_sample()) - 1;
   if (nu <= 2)
     throw NumericalFailure(fmt::format("dem-gbm: {} packings of the material as given ran; at least 4 are needed to estimate their scatter",
