@@ -19,16 +19,16 @@
 // coefficient of variation per test kind over the material as given on the model's seeds and the
 // scatter seeds (independent packings; the measured specimen is one draw of that scatter; its
 // square times nu / (nu - 2), the variance of a Student-t of the estimate's nu dof), n_seeds the
-// model's seeds, sd_surrogate the RMS leave-one-out error of that response's surrogates over
-// every model built (where the surrogate has not seen a run), and sd_lab a row's sigma1_sd_MPa. Two of these errors are shared between
-// rows (fitting::Observation::shared), so the fits weigh the rows by their generalised chi-square:
-// the model's packings (every design point runs the same seeds, so the leave-one-out error cannot
-// see their draw) are one draw behind every prediction, correlated between responses as the seeds
-// are (seed_correlation: a strong packing is strong at every confinement), and a surrogate's error
-// is shared by the replicate rows of its response. Rows measured on one specimen (Observation::
-// specimen: a virtual specimen tested at every confinement) share its draw in the same way.
-// Independent rows would let replicates average the model's error away, and would count one
-// packing's draw once per confinement, as if it were a trend with sigma3.
+// model's seeds, sd_surrogate the RMS leave-one-out error of that response's surrogates over every
+// model built (where the surrogate has not seen a run), and sd_lab a row's sigma1_sd_MPa. Two of
+// these errors are shared between rows (fitting::Observation::shared), so the fits weigh the rows
+// by their generalised chi-square: the model's packings (every design point runs the same seeds, so
+// the leave-one-out error cannot see their draw) are one draw behind every prediction, correlated
+// between responses as the seeds are (seed_correlation: a strong packing is strong at every
+// confinement), and a surrogate's error is shared by the replicate rows of its response. Rows
+// measured on one specimen (Observation::specimen: a virtual specimen tested at every confinement)
+// share its draw in the same way. Independent rows would let replicates average the model's error
+// away, and would count one packing's draw once per confinement, as if it were a trend with sigma3.
 // Every test of every point is kept on disk
 // (calibration::evaluate_points): an interrupted diagnosis resumes without redoing a run.
 //
