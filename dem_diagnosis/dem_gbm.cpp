@@ -525,10 +525,6 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
   return out;
 }
 
-namespace {
-// Loadings of unit-variance factors per response whose products give the correlation between
-// responses: rho = F F' from its eigenvectors, the smallest eigenvalues held at 1 % of the largest
-// (an estimate from few packings may be nearly singular) and each row rescaled to unit norm.
 std::map<std::string, std::vector<double>> correlation_factors(const std::map<std::string, std::map<std::string, double>>& rho) {
   std::vector<std::string> names;
   for (const auto& [name, row] : rho) names.push_back(name);
@@ -551,7 +547,6 @@ std::map<std::string, std::vector<double>> correlation_factors(const std::map<st
   }
   return out;
 }
-}  // namespace
 
 void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations) {
   const auto cv = model.seed_cv();

@@ -209,6 +209,11 @@ struct DemDiagnosis {
 std::vector<fitting::Observation> dem_observations(const rockmass::LabData& measured, std::size_t max_confinements,
                                                    std::vector<std::size_t>* not_simulated = nullptr);
 
+// Loadings of unit-variance factors per response whose products give the correlation between
+// responses, rho = F F', from its eigenvectors: the smallest eigenvalues held at 1 % of the
+// largest (an estimate from few packings may be nearly singular), each row rescaled to unit norm.
+std::map<std::string, std::vector<double>> correlation_factors(const std::map<std::string, std::map<std::string, double>>& rho);
+
 // The sigmas the workflow tests with (see the header comment); needs build().
 void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations);
 

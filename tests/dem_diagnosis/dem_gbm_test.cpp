@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -85,6 +86,30 @@ TEST_CASE("dem-gbm: the scatter seeds of one seed set never meet another's, the 
   CHECK(scatter_first_seed(d) == 100001);
   d.first_seed = model_seed_first(2, 5, 2);  // the second set: seeds 3-4
   CHECK(scatter_first_seed(d) == 100017);    // after the first set's 100001-100008
+}
+
+TEST_CASE("dem-gbm: the packings' correlation is rebuilt from its factors, a singular one held positive definite") {
+  const std::map<std::string, std::map<std::string, double>> rho{
+      {"a", {{"a", 1}, {"b", 0.8}, {"c", -0.3}}}, {"b", {{"a", 0.8}, {"b", 1}, {"c", 0.1}}}, {"c", {{"a", -0.3}, {"b", 0.1}, {"c", 1}}}};
+  auto product = [](const std::vector<double>& x, const std::vector<double>& y) {
+    double p = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) p += x[k] * y[k];
+    return p;
+  };
+  const auto f = correlation_factors(rho);
+  for (const auto& [a, row] : rho)
+    for (const auto& [b, v] : row) CHECK(product(f.at(a), f.at(b)) == approx(v));
+  // Two packings make every correlation +-1 (rank one): the factors keep unit variances, the
+  // correlations within 3 % of the estimate (0.99 / 1.02 for eigenvalues 3, 0.03, 0.03), and
+  // the matrix they make is invertible.
+  const std::map<std::string, std::map<std::string, double>> two{
+      {"a", {{"a", 1}, {"b", 1}, {"c", -1}}}, {"b", {{"a", 1}, {"b", 1}, {"c", -1}}}, {"c", {{"a", -1}, {"b", -1}, {"c", 1}}}};
+  const auto g = correlation_factors(two);
+  for (const auto& [a, row] : two)
+    for (const auto& [b, v] : row) {
+      CHECK(product(g.at(a), g.at(b)) == approx(v).epsilon(0.03));
+      if (a != b) CHECK(std::abs(product(g.at(a), g.at(b))) < 1 - 1e-4);
+    }
 }
 
 TEST_CASE("dem-gbm: trials cycle through the model's seed sets, each set its own seeds") {
