@@ -160,6 +160,9 @@ struct DemGbmModel::Subspace {
   std::vector<fitting::GaussianProcess> gp;     // per response
   std::string name;
   std::vector<calibration::Evaluation> scatter;  // the null's: the material as given, one per scatter seed
+  // The null's: per response, its value on every packing of the material as given (the model's
+  // seeds at the design's first point, then the scatter seeds that ran).
+  std::map<std::string, std::vector<double>> packings;
 };
 
 DemGbmModel::DemGbmModel(DemModelDef def) : def_(std::move(def)) {
@@ -311,6 +314,14 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
         s->scatter.push_back(std::move(e));
       }
   }
+  if (active.empty()) {
+    auto add = [&](const calibration::Evaluation& e) {
+      if (e.ok)
+        for (const auto& [name, v] : e.by_seed) s->packings[name].insert(s->packings[name].end(), v.begin(), v.end());
+    };
+    add(s->evaluations.front());
+    for (const auto& e : s->scatter) add(e);
+  }
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
   // Training: its own points and those of every model it contains (the effects absent there).
   auto absorb = [&](const Subspace& from) {
@@ -389,19 +400,6 @@ bool DemGbmModel::predict(std::span<const fitting::Observation> observations, st
 }
 
 namespace {
-// Per response, its values on every packing of the material as given: the null design's first
-// point (the model's seeds) and the scatter run.
-std::map<std::string, std::vector<double>> scatter_values(const calibration::Evaluation& given,
-                                                          const std::vector<calibration::Evaluation>& scatter) {
-  std::map<std::string, std::vector<double>> v;
-  auto add = [&](const calibration::Evaluation& e) {
-    if (e.ok)
-      for (const auto& [name, by_seed] : e.by_seed) v[name].insert(v[name].end(), by_seed.begin(), by_seed.end());
-  };
-  add(given);
-  for (const auto& e : scatter) add(e);
-  return v;
-}
 double mean_of(const std::vector<double>& x) {
   double m = 0;
   for (double v : x) m += v / static_cast<double>(x.size());
@@ -410,16 +408,14 @@ double mean_of(const std::vector<double>& x) {
 }  // namespace
 
 std::size_t DemGbmModel::scatter_sample() const {
-  const auto& s = subspace({});
-  const auto v = scatter_values(s.evaluations.front(), s.scatter);
-  return v.empty() ? 0 : v.begin()->second.size();
+  const auto& p = subspace({}).packings;
+  return p.empty() ? 0 : p.begin()->second.size();
 }
 
 std::map<std::string, double> DemGbmModel::seed_cv() const {
-  const auto& s = subspace({});
   std::map<std::string, double> sum;
   std::map<std::string, std::size_t> n;
-  for (const auto& [name, x] : scatter_values(s.evaluations.front(), s.scatter)) {
+  for (const auto& [name, x] : subspace({}).packings) {
     const double m = mean_of(x);
     if (x.size() < 2 || m == 0) continue;
     double ss = 0;
@@ -432,12 +428,13 @@ std::map<std::string, double> DemGbmModel::seed_cv() const {
 }
 
 std::map<std::string, std::map<std::string, double>> DemGbmModel::seed_correlation() const {
-  const auto& s = subspace({});
-  const auto values = scatter_values(s.evaluations.front(), s.scatter);
+  const auto& packings = subspace({}).packings;
+  std::map<std::string, double> mean;
+  for (const auto& [a, x] : packings) mean[a] = mean_of(x);
   std::map<std::string, std::map<std::string, double>> rho;
-  for (const auto& [a, x] : values)
-    for (const auto& [b, y] : values) {
-      const double mx = mean_of(x), my = mean_of(y);
+  for (const auto& [a, x] : packings)
+    for (const auto& [b, y] : packings) {
+      const double mx = mean.at(a), my = mean.at(b);
       double sxy = 0, sxx = 0, syy = 0;
       for (std::size_t k = 0; k < x.size(); ++k)
         sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx), syy += (y[k] - my) * (y[k] - my);
