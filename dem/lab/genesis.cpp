@@ -158,16 +158,31 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
     relax(def.stage_steps);
   }
   relax(def.relax_steps);  // the floaters' growth adds a little stress; shrinking it away would free them again
-  const auto counts = contact_counts(w);
-  out.floaters = static_cast<std::size_t>(std::count_if(counts.begin(), counts.end(), [](int n) { return n < 3; }));
-  if (progress) progress(fmt::format("mean stress {:.3g} Pa after floater elimination, {} floaters left", mean_stress(), out.floaters));
 
+  // A disk shot through a wall (two deep random overlaps of the first steps can push one out
+  // faster than its wall contact holds it) is no part of the specimen: left in, it would set the
+  // platens a metre away. It is dropped and counted; more than 1 % is a genesis gone wrong.
   const auto b = box();
+  const auto& p = w.particles;
+  const auto counts = contact_counts(w);
+  for (std::uint32_t q = 0; q < p.size(); ++q) {
+    if (p.x[q] <= b[3] || p.x[q] >= b[1] || p.y[q] <= b[0] || p.y[q] >= b[2]) {
+      ++out.escaped;
+      continue;
+    }
+    out.x.push_back(p.x[q]), out.y.push_back(p.y[q]), out.r.push_back(p.radius[q]);
+    if (counts[q] < 3) ++out.floaters;
+  }
+  if (static_cast<double>(out.escaped) > 0.01 * static_cast<double>(p.size()))
+    throw NumericalFailure(fmt::format("genesis (seed {}): {} of {} disks left the box through its walls", def.seed,
+                                       out.escaped, p.size()));
+  if (progress)
+    progress(fmt::format("mean stress {:.3g} Pa after floater elimination, {} floaters left{}", mean_stress(), out.floaters,
+                         out.escaped ? fmt::format(", {} disk(s) that left the box dropped", out.escaped) : std::string()));
   out.x0 = b[3], out.x1 = b[1], out.y0 = b[0], out.y1 = b[2];
   out.sigma_yy = w.walls.fy[2] / (b[1] - b[3]);  // the top wall is pushed up
   out.sigma_xx = w.walls.fx[1] / (b[2] - b[0]);  // the right wall is pushed right
   out.sigma_mean = mean_stress();
-  out.x = w.particles.x, out.y = w.particles.y, out.r = w.particles.radius;
   out.steps = w.step;
   return out;
 }

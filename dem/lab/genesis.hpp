@@ -5,7 +5,8 @@
 // together from above (P&C04's method; the walls stay put, so the porosity is the box's; coming
 // from above keeps the packing jammed), and floaters (fewer than three contacts) are grown in
 // small steps toward three neighbours while the stress stays below 50 sigma0; all quasi-static,
-// with density scaling. Seeded and deterministic (same seed and thread count, same packing).
+// with density scaling. A disk that left the box is dropped (NumericalFailure past 1 % of them).
+// Seeded and deterministic (same seed and thread count, same packing).
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -37,6 +38,7 @@ struct Packing {
   double sigma_xx = 0, sigma_yy = 0;   // wall stresses reached [Pa]
   double sigma_mean = 0;               // mean contact stress (Love) [Pa]
   std::size_t floaters = 0;            // particles left with fewer than three contacts
+  std::size_t escaped = 0;             // disks that left the box during genesis, dropped
   std::int64_t steps = 0;
 };
 

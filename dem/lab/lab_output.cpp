@@ -109,7 +109,7 @@ nlohmann::json specimen_summary(const Specimen& s) {
   return {{"material", s.material_file}, {"width_m", s.def.width}, {"height_m", s.def.height}, {"seed", s.def.seed},
           {"particles", c.particles}, {"grains", c.grains}, {"parallel_bonds", c.parallel_bonds},
           {"smooth_joints", c.smooth_joints}, {"coordination", c.coordination}, {"porosity", s.porosity},
-          {"floaters", s.floaters}, {"genesis_steps", s.genesis_steps}};
+          {"floaters", s.floaters}, {"escaped", s.escaped}, {"genesis_steps", s.genesis_steps}};
 }
 
 std::string particles_vtk(const World& w, const std::vector<std::uint32_t>& grain) {

@@ -72,6 +72,7 @@ Specimen make_specimen(const MaterialDef& m, const SpecimenDef& def,
   }
   s.porosity = 1 - area / ((base.x1 - base.x0) * (base.y1 - base.y0));
   s.floaters = base.floaters;
+  s.escaped = grain_pack.escaped + base.escaped;
   s.genesis_steps = grain_pack.steps + base.steps;
   s.grain = assign_to_grains(s.grains, s.x, s.y);
 
@@ -153,6 +154,7 @@ std::vector<std::pair<std::string, std::string>> specimen_files(const Specimen& 
                       {"coordination", c.coordination},
                       {"porosity", s.porosity},
                       {"floaters", s.floaters},
+                      {"escaped", s.escaped},
                       {"genesis_steps", s.genesis_steps}};
   std::string particles = csv_line({"id", "x_m", "y_m", "r_m", "grain"});
   for (std::size_t k = 0; k < s.x.size(); ++k)
@@ -188,6 +190,7 @@ Specimen load_specimen(const std::filesystem::path& dir) {
     s.def.bond_gap = meta.at("bond_gap").get<double>();
     s.porosity = meta.at("porosity").get<double>();
     s.floaters = meta.at("floaters").get<std::size_t>();
+    s.escaped = meta.value("escaped", std::size_t{0});  // absent in specimens from before the count
     s.genesis_steps = meta.at("genesis_steps").get<std::int64_t>();
   } catch (const nlohmann::json::exception& e) {
     throw_input_error(meta_path.string(), 0, "", "malformed specimen metadata: {}", e.what());

@@ -40,6 +40,7 @@ struct Specimen {
   std::vector<BondedPair> bonds;
   double porosity = 0;                 // of the base packing in its box [-]
   std::size_t floaters = 0;
+  std::size_t escaped = 0;             // disks the two geneses (grains, particles) dropped outside the box
   std::int64_t genesis_steps = 0;
 };
 

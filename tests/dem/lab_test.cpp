@@ -69,6 +69,26 @@ TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a lo
   }
 }
 
+TEST_CASE("genesis: a disk shot out through a wall is dropped and counted, every particle of the specimen is in its box") {
+  // Scatter seed 100006 of the DEM diagnosis' trials (coarse granulated marble, 5 x 12 mm): one of
+  // its base disks left the box, the tests' platens followed it 1.3 m away and its servo failed.
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml",
+                               {"particles.R_min_m=0.2e-3", "grains.diameters_m=[0.8e-3,1.6e-3]"});
+  SpecimenDef d;
+  d.width = 5e-3, d.height = 12e-3, d.seed = 100006;
+  const auto s = make_specimen(m, d);
+  CHECK(s.escaped == 1);
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    CHECK(s.x[k] > 0);
+    CHECK(s.x[k] < d.width);
+    CHECK(s.y[k] > 0);
+    CHECK(s.y[k] < d.height);
+  }
+  CHECK(specimen_files(s).front().second.find("\"escaped\": 1") != std::string::npos);
+  d.seed = 100005;  // its neighbour lost none
+  CHECK(make_specimen(m, d).escaped == 0);
+}
+
 TEST_CASE("genesis: the packing follows contacts.genesis_E_c_Pa (default the contact modulus), so a changed E_c can keep its packings") {
   const std::string file = GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml";
   const double E_c = intact().contact.E_c;
