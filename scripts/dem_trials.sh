@@ -5,13 +5,19 @@
 # specimens per row of a trial file, as a lab tests them; MODEL_SEEDS seeds per design point;
 # MODEL_SEED_SETS independent sets of them, trial t fitted by the model on set (t - 1) mod SETS
 # (with one set every trial shares one draw of the model's packings).
-#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS]
-#   (default 5, 5x12, 1, 2, 1; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
-#   the designs' 3-6 min per new model seed, ~1.5 min per set for its 8 scatter seeds)
-# Coarse particles (R_min 0.2 mm) and 0.8/1.6 mm grains keep a test at seconds; the base is the
-# granulated marble's boundaries with phi_b = 35 deg, c_b refitted in every model.
-# Runs are kept in runs/dem_trials/ (a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
-# (trials_REPLICATES_replicates/ with more than one, ..._MODEL_SEEDS_seeds/ with other than 2 model seeds).
+#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS] [BASE]
+#   (default 5, 5x12, 1, 2, 1, as-given; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
+#   the designs' 3-6 min per new model seed, ~1.5 min per set for its 8 scatter seeds; at 10x25
+#   about 8 times that)
+# Coarse particles (R_min 0.2 mm) and 0.8/1.6 mm grains keep a test at seconds. BASE as-given: the
+# granulated marble's TOML (boundaries c_b 0.5 MPa) with phi_b = 35 deg, c_b refitted in 0.1-50 MPa;
+# BASE calibrated: the paper's step 3, the granulated marble calibrated on E, sigma_t and UCS at
+# phi_b = 35 deg (reports/calibration/granulated_35deg/, c_b 10.6 MPa), c_b refitted in 2-40 MPa.
+# Runs are kept in runs/dem_trials/ (runs/dem_trials_calibrated_SIZE/ for the calibrated base or
+# another size; a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
+# (trials_REPLICATES_replicates/ with more than one, ..._MODEL_SEEDS_seeds/ with other than 2 model
+# seeds, ..._MODEL_SEED_SETS_seed_sets/ with more than one set; trials_calibrated_SIZE_... for BASE
+# calibrated or another size).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 trials=${1:-5}
@@ -19,17 +25,25 @@ size=${2:-5x12}
 replicates=${3:-1}
 model_seeds=${4:-2}
 seed_sets=${5:-1}
-runs=runs/dem_trials
-out=reports/dem_diagnosis/trials
+base=${6:-as-given}
+case "$base" in
+  as-given) material=data/dem/marble_granulated.toml; free=smooth_joint.c_b_Pa=1e5:5e7; tag= ;;
+  calibrated) material=reports/calibration/granulated_35deg/calibrated.toml; free=smooth_joint.c_b_Pa=2e6:4e7
+    tag=_calibrated ;;
+  *) echo "scripts/dem_trials.sh: BASE is as-given or calibrated, not '$base'" >&2; exit 2 ;;
+esac
+[ "$size" = 5x12 ] || tag=${tag}_$size
+runs=runs/dem_trials$tag
+out=reports/dem_diagnosis/trials$tag
 [ "$replicates" = 1 ] || out=${out}_${replicates}_replicates
 [ "$model_seeds" = 2 ] || out=${out}_${model_seeds}_seeds
 [ "$seed_sets" = 1 ] || out=${out}_${seed_sets}_seed_sets
 mkdir -p "$out" "$runs"
 start=$(date +%s)
-build/gbmlab diagnose-trials --model dem-gbm --material data/dem/marble_granulated.toml \
+build/gbmlab diagnose-trials --model dem-gbm --material "$material" \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
-  --free smooth_joint.c_b_Pa=1e5:5e7 --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
+  --free "$free" --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
   --sigma3-MPa 0,3,10,20 --replicates "$replicates" --model-seed-sets "$seed_sets" \
   --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
-echo "gbmlab dem trials: $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), $(( $(date +%s) - start )) s -> $out/"
+echo "gbmlab dem trials: $base base, $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), $(( $(date +%s) - start )) s -> $out/"
