@@ -227,8 +227,11 @@ void make_specimens(const CalibrationDef& def, const fs::path& dir, unsigned fir
                       return std::string("{}");
                     }});
   }
-  for (const auto& r : ensemble::run_ensemble(jobs, {def.jobs, def.stop, def.log}))
-    if (!r.ok) throw std::runtime_error(fmt::format("{}: {}", r.name, r.error));
+  const auto outcomes = ensemble::run_ensemble(jobs, {def.jobs, def.stop, def.log});
+  if (def.stop && def.stop->load()) throw Interrupted("interrupted; finished specimens are kept: rerun the same command");
+  // A packing genesis could not make: no tests on that seed (a trial leaves the replicate out).
+  for (const auto& r : outcomes)
+    if (!r.ok) throw NumericalFailure(fmt::format("{}: {}", r.name, r.error));
 }
 
 // A compression test whose stress still rose at the strain limit has no peak. In a calibration

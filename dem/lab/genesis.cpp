@@ -161,7 +161,8 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
 
   // A disk shot through a wall (two deep random overlaps of the first steps can push one out
   // faster than its wall contact holds it) is no part of the specimen: left in, it would set the
-  // platens a metre away. It is dropped and counted; more than 1 % is a genesis gone wrong.
+  // platens a metre away. It is dropped and counted; more than 1 % of the disks (and more than
+  // three: a few large grain disks do leave the small packings) is a genesis gone wrong.
   const auto b = box();
   const auto& p = w.particles;
   const auto counts = contact_counts(w);
@@ -173,7 +174,7 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
     out.x.push_back(p.x[q]), out.y.push_back(p.y[q]), out.r.push_back(p.radius[q]);
     if (counts[q] < 3) ++out.floaters;
   }
-  if (static_cast<double>(out.escaped) > 0.01 * static_cast<double>(p.size()))
+  if (out.escaped > 3 && static_cast<double>(out.escaped) > 0.01 * static_cast<double>(p.size()))
     throw NumericalFailure(fmt::format("genesis (seed {}): {} of {} disks left the box through its walls", def.seed,
                                        out.escaped, p.size()));
   if (progress)
