@@ -5,7 +5,8 @@
 // together from above (P&C04's method; the walls stay put, so the porosity is the box's; coming
 // from above keeps the packing jammed), and floaters (fewer than three contacts) are grown in
 // small steps toward three neighbours while the stress stays below 50 sigma0; all quasi-static,
-// with density scaling. A disk that left the box is dropped (NumericalFailure past 1 % of them and 3).
+// with density scaling. A disk that left the box is dropped; more than 3 such disks that are also
+// over 1 % of the packing are a NumericalFailure.
 // Seeded and deterministic (same seed and thread count, same packing).
 #include <atomic>
 #include <cstdint>
