@@ -71,7 +71,7 @@ TEST_CASE("genesis: a dense packing near the target porosity, few floaters, a lo
 
 TEST_CASE("genesis: a disk shot out through a wall is dropped and counted, every particle of the specimen is in its box") {
   // Scatter seed 100006 of the DEM diagnosis' trials (coarse granulated marble, 5 x 12 mm): one of
-  // its base disks left the box, the tests' platens followed it 1.3 m away and its servo failed.
+  // its base disks left the box, the tests' platens followed it out and its confining servo failed.
   const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml",
                                {"particles.R_min_m=0.2e-3", "grains.diameters_m=[0.8e-3,1.6e-3]"});
   SpecimenDef d;
