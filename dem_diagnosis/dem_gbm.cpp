@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -545,7 +546,9 @@ std::map<std::string, std::vector<double>> correlation_factors(const std::map<st
   return out;
 }
 
-void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations) {
+void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations, std::span<const double> expected) {
+  if (!expected.empty() && expected.size() != observations.size())
+    throw std::logic_error("set_noise: one expected value per observation");
   const auto cv = model.seed_cv();
   const auto loo = model.surrogate_error();
   const auto factors = correlation_factors(model.seed_correlation());
@@ -557,10 +560,11 @@ void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& obse
     throw NumericalFailure(fmt::format("dem-gbm: {} packings of the material as given ran; at least 4 are needed to estimate their scatter",
                                        model.scatter_sample()));
   const double inflation = std::sqrt(nu / (nu - 2));
-  for (auto& o : observations) {
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    auto& o = observations[i];
     const double lab = o.sigma_given ? o.sigma : 0;
     const double c = (cv.count(o.group) ? cv.at(o.group) : 0) * inflation;
-    const double y = std::abs(o.value);
+    const double y = std::abs(expected.empty() ? o.value : expected[i]);
     const auto name = response_name(o);
     const double specimen = c * y, packings = specimen / std::sqrt(static_cast<double>(model.def().seeds));
     const double var = specimen * specimen + packings * packings + std::pow(loo.at(name), 2) + lab * lab;
@@ -624,6 +628,29 @@ Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<dou
   return g;
 }
 
+// The diagnosis with the noise of every row scaled by the null fit's prediction (Pearson's
+// chi-square), not by the measured value (Neyman's): a row's scatter is cv times its expectation,
+// and under the null that is the null's fit. Scaled by the measured value, a row above the model
+// gets the larger sigma, so an effect that strengthens the rock (friction, roughness) hides in
+// its own data while one that weakens it stands out. The first pass, on the measured values,
+// only finds the null fit; `observations` are left with the sigmas of the second, `expected` with
+// what they were scaled by (the measured values when the null's prediction failed). The reported
+// intervals are at the same scale: wide when a large effect moves a row far from the null.
+fitting::Diagnosis diagnose_scaled(const DemGbmModel& model, std::vector<fitting::Observation>& observations,
+                                   const fitting::DiagnoseDef& def, std::vector<double>& expected) {
+  const auto as_given = observations;
+  set_noise(model, observations);
+  auto first = fitting::diagnose(model, observations, def);
+  expected.assign(observations.size(), 0);
+  if (first.rounds.empty() || !model.predict(observations, first.rounds.front().null_fit.values, expected)) {
+    for (std::size_t i = 0; i < observations.size(); ++i) expected[i] = observations[i].value;
+    return first;
+  }
+  observations = as_given;
+  set_noise(model, observations, expected);
+  return fitting::diagnose(model, observations, def);
+}
+
 std::size_t largest_candidate(const std::vector<DemEffect>& effects) {
   std::size_t k = 0;
   for (const auto& e : effects) k = std::max(k, e.parameters.size());
@@ -644,8 +671,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
                       "least {}",
                       out.observations.size(), k, k + 2);
   model.build();
-  set_noise(model, out.observations);
-  out.diagnosis = fitting::diagnose(model, out.observations, serial(def.diagnose));
+  out.diagnosis = diagnose_scaled(model, out.observations, serial(def.diagnose), out.noise_scale_MPa);
   out.catalogue = model.catalogue();
   out.seed_cv = model.seed_cv();
   out.seed_correlation = model.seed_correlation();
@@ -772,8 +798,8 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       }
       const DemGbmModel& fit_model = *models[(t - 1) % models.size()];
       trial.model_first_seed = fit_model.def().first_seed;
-      set_noise(fit_model, obs);
-      const auto d = fitting::diagnose(fit_model, obs, serial(def.diagnose));
+      std::vector<double> scale;
+      const auto d = diagnose_scaled(fit_model, obs, serial(def.diagnose), scale);
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
       if (std::find(d.added.begin(), d.added.end(), truth) != d.added.end()) {  // else its parameter was not fitted

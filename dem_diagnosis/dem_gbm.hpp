@@ -15,7 +15,10 @@
 // a Sobol design over its parameters (the null's points, with the effect absent, join every
 // candidate's), each point a suite on the same specimens and seeds (common random numbers),
 // Gaussian processes of every response. The noise of an observation is estimated, not assumed:
-// sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2, with cv the seed-to-seed
+// sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2, with y the row's expected
+// value under the null (its fit's prediction, from a first pass scaled by the measured values:
+// Pearson's chi-square, not Neyman's, whose sigma grows with the data and so hides an effect that
+// strengthens the rock; the fitted parameters' intervals are at that scale too), cv the seed-to-seed
 // coefficient of variation per test kind over the material as given on the model's seeds and the
 // scatter seeds (independent packings; the measured specimen is one draw of that scatter; its
 // square times nu / (nu - 2), the variance of a Student-t of the estimate's nu dof), n_seeds the
@@ -181,7 +184,8 @@ struct Gaps {
 };
 
 struct DemDiagnosis {
-  std::vector<fitting::Observation> observations;
+  std::vector<fitting::Observation> observations;  // their sigmas as the tests used them
+  std::vector<double> noise_scale_MPa;      // per observation: the y of its sigma, the null fit's prediction
   std::vector<std::size_t> not_simulated;  // lines of rows at levels not simulated
   fitting::Diagnosis diagnosis;
   std::vector<DemEffect> catalogue;
@@ -214,8 +218,11 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
 // largest (an estimate from few packings may be nearly singular), each row rescaled to unit norm.
 std::map<std::string, std::vector<double>> correlation_factors(const std::map<std::string, std::map<std::string, double>>& rho);
 
-// The sigmas the workflow tests with (see the header comment); needs build().
-void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations);
+// The sigmas the workflow tests with (see the header comment), y a row's expected value
+// (`expected`, one per row: the null fit's prediction) or, without it, its measured value; needs
+// build(). It reads a row's own sigma as sigma1_sd_MPa, so it runs on rows as measured.
+void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations,
+               std::span<const double> expected = {});
 
 DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef def);
 

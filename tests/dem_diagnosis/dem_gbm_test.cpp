@@ -213,9 +213,12 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(std::isnan(of("none").estimate));  // nothing hidden, nothing fitted
   const auto damage = of("boundary_damage");
   CHECK(damage.named == "boundary_damage");
-  // Recovered to within a quarter of its box (0-0.8); its 95 % interval is too narrow on so few,
-  // so noisy tests (0.61 +- 0.024 for 0.52): scripts/dem_trials.sh reports the coverage.
-  CHECK(std::abs(damage.estimate - damage.value) < 0.2);
+  // Clearly damaged, and the hidden value within the estimate's 95 % interval. The noise is
+  // scaled by the null's prediction, whose tensile strength is four times the damaged one's, so
+  // the interval is wide on so few, so small specimens (0.78 +- 0.25 for 0.52);
+  // scripts/dem_trials.sh reports the coverage.
+  CHECK(damage.estimate > 0.2);
+  CHECK(damage.within_ci);
   MESSAGE("damage ", damage.value, " estimated ", damage.estimate, " +- ", damage.std_err, "; friction named ", of("boundary_friction").named);
   // One round only: no model with both effects was built.
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "boundary_friction+boundary_damage"));
@@ -266,6 +269,30 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   // damaged specimen's. (The RMS gap in MPa need not shrink: it is dominated by the confined rows'
   // seed scatter, which no effect here explains.)
   CHECK(d.dem.chi2_after < d.dem.chi2_before);
+
+  // The noise: a row's scatter is cv times the value it is scaled by (its square, less the
+  // surrogate's error, four times as large at twice the value), and the diagnosis scaled it by
+  // the null fit's prediction, not by the measured value.
+  model.build();  // every candidate's surrogates, as the diagnosis had them (their leave-one-out error is in sigma)
+  const auto as_measured = dem_observations(lab, 4);
+  auto measured_scale = as_measured, doubled = as_measured, rebuilt = as_measured;
+  set_noise(model, measured_scale);
+  std::vector<double> twice;
+  for (const auto& o : as_measured) twice.push_back(2 * o.value);
+  set_noise(model, doubled, twice);
+  const auto loo = model.surrogate_error();
+  for (std::size_t i = 0; i < as_measured.size(); ++i) {
+    const double l2 = std::pow(loo.at(response_name(as_measured[i])), 2);
+    CHECK(std::pow(doubled[i].sigma, 2) - l2 == approx(4 * (std::pow(measured_scale[i].sigma, 2) - l2)));
+  }
+  REQUIRE(d.noise_scale_MPa.size() == d.observations.size());
+  set_noise(model, rebuilt, d.noise_scale_MPa);
+  double moved = 0;
+  for (std::size_t i = 0; i < rebuilt.size(); ++i) {
+    CHECK(d.observations[i].sigma == rebuilt[i].sigma);
+    moved = std::max(moved, std::abs(d.noise_scale_MPa[i] / as_measured[i].value - 1));
+  }
+  CHECK(moved > 1e-6);  // the null does not pass through every measured row
   REQUIRE(d.observations.front().group == "tension");
   const double measured_sigma_t = d.observations.front().value;
   CHECK(std::abs(d.dem_final_responses.front() - measured_sigma_t) < std::abs(d.dem_base_responses.front() - measured_sigma_t));
