@@ -189,7 +189,7 @@ nlohmann::json run_one(const Specimen& s, const MaterialDef& m, const LabDef& de
   out.add("cracks.vtk", cracks_vtk(r));
   out.add("particles_final.vtk", particles_vtk(w, s.grain));
   out.add("grains.dat", grains_gnuplot_data(s));
-  out.add("cracks.dat", cracks_gnuplot_data(r, 2 * std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size())));
+  out.add("cracks.dat", cracks_gnuplot_data(r, s));
   out.add("cracks.gp", crack_picture_script(r, s));
   out.add(r.interrupted ? "interrupted.json" : "summary.json", gbmlab::json_text(summary) + "\n");  // last
   if (with_plot) out.reserve("cracks.png");

@@ -82,9 +82,13 @@ void run_dem_diagnose(const DiagnoseOptions& o, const fitting::DiagnoseDef& def)
   OutputSet files(o.out, o.force);
   reports::add_dem_diagnosis_report(files, result, with_plot);
   files.commit();
-  if (with_plot) reports::run_gnuplot(o.out, "diagnosis.gp", {"diagnosis.png"});
-  fmt::print(stderr, "gbmlab: diagnosis written to {}/ (diagnosis.md, diagnosis.json, disagreement.csv{})\n", o.out,
-             with_plot ? ", diagnosis.png" : "");
+  const auto cracks = reports::crack_pictures(result);
+  if (with_plot) {
+    reports::run_gnuplot(o.out, "diagnosis.gp", {"diagnosis.png"});
+    if (!cracks.empty()) reports::run_gnuplot(o.out, "cracks.gp", cracks);
+  }
+  fmt::print(stderr, "gbmlab: diagnosis written to {}/ (diagnosis.md, diagnosis.json, disagreement.csv{}{})\n", o.out,
+             with_plot ? ", diagnosis.png" : "", with_plot && !cracks.empty() ? ", cracks_base.png, cracks_final.png" : "");
   print(o.as_json ? gbmlab::json_text(reports::to_json(result)) : reports::dem_diagnosis_markdown(result));
 }
 

@@ -135,6 +135,12 @@ Step preset(const std::string& name) {
 
 // ---------------------------------------------------------------- evaluations
 
+std::string test_name(const Target& t) {
+  if (t.name == "sigma_t_MPa") return "tension";
+  if (t.name == "UCS_MPa" || t.name == "E_GPa" || t.name == "nu" || t.name == "ci_ratio") return "ucs";
+  return fmt::format("biaxial_{:g}MPa", t.sigma3_MPa);
+}
+
 namespace {
 
 struct TestNeed {
@@ -152,9 +158,10 @@ std::vector<TestNeed> tests_for(const std::vector<Target>& targets) {
     need.push_back({name, d});
   };
   for (const auto& t : targets) {
-    if (t.name == "sigma_t_MPa") add("tension", dem::LabTest::tension, 0);
-    else if (t.name == "UCS_MPa" || t.name == "E_GPa" || t.name == "nu" || t.name == "ci_ratio") add("ucs", dem::LabTest::ucs, 0);
-    else add(fmt::format("biaxial_{:g}MPa", t.sigma3_MPa), dem::LabTest::biaxial, t.sigma3_MPa);
+    const auto name = test_name(t);
+    if (name == "tension") add(name, dem::LabTest::tension, 0);
+    else if (name == "ucs") add(name, dem::LabTest::ucs, 0);
+    else add(name, dem::LabTest::biaxial, t.sigma3_MPa);
   }
   return need;
 }
@@ -166,7 +173,7 @@ double response(const Target& t, const std::map<std::string, json>& by_test) {
   if (t.name == "nu") return get("ucs", "nu_gauge");  // read as a lab reads it (dem/lab/gauge.hpp)
   if (t.name == "ci_ratio") return get("ucs", "crack_initiation_MPa") / get("ucs", "sigma1_MPa");
   if (t.name == "sigma_t_MPa") return -get("tension", "sigma3_MPa");
-  return get(fmt::format("biaxial_{:g}MPa", t.sigma3_MPa), "sigma1_MPa");
+  return get(test_name(t), "sigma1_MPa");
 }
 
 std::vector<std::string> assignments(const CalibrationDef& def, const std::vector<double>& values) {
@@ -294,7 +301,8 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           // Kept when it is this material's and ended by this stop rule (runs from before
                           // the strain condition may have stopped at a slip drop).
                           if (kept && kept->value("material", std::string()) == m.file &&
-                              dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share) {
+                              dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share &&
+                              (!def.crack_data || fs::exists(dir / "cracks.dat"))) {
                             ++n_kept;
                             return measured_strength(*kept, need[t].def, def.strength_at_strain_limit).dump();
                           }
@@ -306,7 +314,11 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           const auto r = dem::run_lab_test(w, need[t].def, {}, def.stop, cp);
                           if (r.interrupted) throw Interrupted("interrupted");
                           auto summary = dem::lab_summary(r, spec, m.file);
-                          write_file_atomic(dir / "summary.json", json_text(summary) + "\n");
+                          if (def.crack_data) {
+                            write_file_atomic(dir / "grains.dat", dem::grains_gnuplot_data(spec));
+                            write_file_atomic(dir / "cracks.dat", dem::cracks_gnuplot_data(r, spec));
+                          }
+                          write_file_atomic(dir / "summary.json", json_text(summary) + "\n");  // last: "finished"
                           return measured_strength(summary, need[t].def, def.strength_at_strain_limit).dump();
                         }});
       }

@@ -78,6 +78,9 @@ struct FreeKey {
 FreeKey parse_free_key(const std::string& text, const std::filesystem::path& material,
                        const std::vector<std::string>& base_overrides);
 
+// The folder of the test a target is measured in: tension | ucs | biaxial_<sigma3>MPa.
+std::string test_name(const Target& t);
+
 // The paper's steps as presets: their free keys and which targets they take.
 struct Step {
   std::string name;                 // intact | granulated
@@ -103,6 +106,9 @@ struct CalibrationDef {
   // A compression test still hardening at the strain limit (a ductile specimen): true reads its
   // strength there, the largest stress within the limit, as a lab does; false fails the point.
   bool strength_at_strain_limit = false;
+  // Every test also writes the data of its crack picture beside summary.json (grains.dat and
+  // cracks.dat, dem/lab/lab_output.hpp); a kept test without them runs again.
+  bool crack_data = false;
   std::filesystem::path out;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;

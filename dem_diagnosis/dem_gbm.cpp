@@ -11,6 +11,8 @@
 #include <fmt/ranges.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
+#include "dem/lab/lab_output.hpp"
 #include "dem/lab/material.hpp"
 #include "fitting/design.hpp"
 #include "fitting/roots.hpp"
@@ -483,6 +485,34 @@ std::map<std::string, double> DemGbmModel::confirm(std::span<const double> param
   return simulate(parameters, def_.first_seed, def_.seeds, label);
 }
 
+CrackRun DemGbmModel::crack_run(std::span<const double> parameters, const fitting::Observation& row,
+                                const std::string& label) const {
+  const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
+  CrackRun c;
+  c.label = label, c.response = response_name(row), c.seed = def_.first_seed;
+  c.width_m = def_.width, c.height_m = def_.height;
+  auto cal = s.cal;
+  cal.out = def_.out / "runs" / fmt::format("cracks_{}", label);
+  cal.crack_data = true;
+  std::erase_if(cal.targets, [&](const calibration::Target& t) { return t.name != c.response; });
+  if (cal.targets.empty()) throw_input_error("", row.line, "row", "'{}' is not a response this model simulates", c.response);
+  c.test = calibration::test_name(cal.targets.front());
+  std::vector<double> v;
+  for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
+  share_null_specimens(def_.out, cal.out.filename().string());
+  // A replay, not a new point: dem_points() does not count it.
+  const auto e = calibration::evaluate_points(cal, {v}, 0, "point", def_.first_seed, 1).front();
+  if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
+  if (!e.ok) throw NumericalFailure(fmt::format("{} cracks: {}", label, e.error));
+  c.value_MPa = e.responses.at(c.response);
+  const auto dir = cal.out / "evaluations" / "e000" / fmt::format("seed{}", c.seed) / c.test;
+  const auto summary = dem::load_lab_summary(dir / "summary.json");
+  for (const auto& [kind, n] : summary.at("cracks").items()) c.cracks[kind] = n.get<int>();
+  c.grains_dat = read_file(dir / "grains.dat");
+  c.cracks_dat = read_file(dir / "cracks.dat");
+  return c;
+}
+
 // ---------------------------------------------------------------- observations and noise
 
 std::vector<fitting::Observation> dem_observations(const rockmass::LabData& measured, std::size_t max_confinements,
@@ -651,6 +681,17 @@ fitting::Diagnosis diagnose_scaled(const DemGbmModel& model, std::vector<fitting
   return fitting::diagnose(model, observations, def);
 }
 
+// The row whose test the crack pictures show: the highest confinement simulated, where the
+// boundary mechanisms differ most (the UCS row when there is no triaxial one).
+const fitting::Observation& picture_row(const std::vector<fitting::Observation>& obs) {
+  const fitting::Observation* best = nullptr;
+  for (const auto& o : obs)
+    if (o.group == "triaxial" && (!best || best->group != "triaxial" || o.x > best->x)) best = &o;
+    else if (o.group == "ucs" && !best) best = &o;
+  if (!best) throw_input_error("", 0, "rows", "no ucs or triaxial row to picture");
+  return *best;
+}
+
 std::size_t largest_candidate(const std::vector<DemEffect>& effects) {
   std::size_t k = 0;
   for (const auto& e : effects) k = std::max(k, e.parameters.size());
@@ -696,8 +737,11 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
       out.dem_final_responses.push_back(final.at(response_name(o)));
     }
     out.dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa);
+    const auto& row = picture_row(obs);
+    out.crack_runs.push_back(model.crack_run(fitting::given_parameters(model), row, "base"));
+    out.crack_runs.push_back(model.crack_run(out.diagnosis.final_fit.values, row, "final"));
   } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
-    out.dem_base_responses.clear(), out.dem_final_responses.clear();
+    out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
     out.dem_error = e.what();
   }
   out.dem_points = model.dem_points();

@@ -113,6 +113,20 @@ unsigned scatter_first_seed(const DemModelDef& def);
 // Points per design of d parameters: max(2 d + 2, 6); the budget must hold them all.
 std::size_t minimum_budget(std::size_t base_keys, const std::vector<DemEffect>& effects);
 
+// One test of a point on the model's first seed and specimen, kept with the data of its crack
+// picture (how the specimen broke). It replays that seed's test of the design or confirmation
+// runs: the same specimen, material and loading, so the same strength.
+struct CrackRun {
+  std::string label;                 // base | final
+  std::string response;              // the row's: sigma1_MPa@35, UCS_MPa, sigma_t_MPa
+  std::string test;                  // its folder: biaxial_35MPa, ucs, tension
+  unsigned seed = 0;
+  double width_m = 0, height_m = 0;  // the specimen
+  double value_MPa = 0;              // what the test measured
+  std::map<std::string, int> cracks; // at the end of the test: inter_tensile, inter_shear, intra_tensile, intra_shear, total
+  std::string grains_dat, cracks_dat;  // the picture's data (dem/lab/lab_output.hpp)
+};
+
 class DemGbmModel : public fitting::DiscrepancyModel {
 public:
   // Checks everything (keys, bounds, budget) before any run. Designs run on first use (the null
@@ -153,6 +167,8 @@ public:
   // specimens (common random numbers: its difference from the null design's runs is the point's,
   // not the packings'). The material as given is the null design's first point: no new run.
   std::map<std::string, double> confirm(std::span<const double> parameters, const std::string& label) const;
+  // The test of one row at a point, with its crack data, in runs/<label>/ (kept: a rerun reads it).
+  CrackRun crack_run(std::span<const double> parameters, const fitting::Observation& row, const std::string& label) const;
 
 private:
   struct Subspace;
@@ -202,6 +218,9 @@ struct DemDiagnosis {
   std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
   Gaps dem;
   std::string dem_error;
+  // How the base and the final model break: their tests at the highest simulated confinement (the
+  // UCS without a triaxial row) on the model's first seed. Empty when dem_error is set.
+  std::vector<CrackRun> crack_runs;
   std::size_t dem_points = 0, tests_at_strain_limit = 0;
   unsigned seeds = 0;
   double wall_seconds = 0;

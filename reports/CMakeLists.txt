@@ -2,4 +2,4 @@ add_library(gbmlab_reports json.cpp gnuplot.cpp degradation_report.cpp diagnose_
 add_library(gbmlab::reports ALIAS gbmlab_reports)
 target_include_directories(gbmlab_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gbmlab_reports PUBLIC cxx_std_20)
-target_link_libraries(gbmlab_reports PUBLIC gbmlab::rockmass gbmlab::dem_diagnosis nlohmann_json::nlohmann_json PRIVATE GSL::gsl gbmlab::warnings)
+target_link_libraries(gbmlab_reports PUBLIC gbmlab::rockmass gbmlab::dem_diagnosis nlohmann_json::nlohmann_json PRIVATE gbmlab::dem_lab GSL::gsl gbmlab::warnings)

@@ -8,6 +8,7 @@
 #include "common/csv.hpp"
 #include "common/gnuplot_preamble.hpp"
 #include "common/json_text.hpp"
+#include "dem/lab/lab_output.hpp"
 #include "reports/json.hpp"
 
 namespace gbmlab::reports {
@@ -25,6 +26,39 @@ const dem_diagnosis::DemEffect* effect(const DemDiagnosis& d, const std::string&
   for (const auto& e : d.catalogue)
     if (e.name == name) return &e;
   return nullptr;
+}
+
+// The crack counts in the order of the pictures' legend.
+const std::vector<std::pair<std::string, std::string>> kCrackKinds{{"inter_tensile", "inter-grain tensile"},
+                                                                   {"inter_shear", "inter-grain shear"},
+                                                                   {"intra_tensile", "intra-grain tensile"},
+                                                                   {"intra_shear", "intra-grain shear"},
+                                                                   {"total", "total"}};
+
+int count_of(const dem_diagnosis::CrackRun& c, const std::string& kind) {
+  const auto it = c.cracks.find(kind);
+  return it == c.cracks.end() ? 0 : it->second;
+}
+
+std::string where_of(const dem_diagnosis::CrackRun& c) {
+  return c.test == "ucs" ? std::string("UCS") : c.test == "tension" ? std::string("tension")
+                                                                      : fmt::format("sigma3 = {}", c.response.substr(c.response.find('@') + 1) + " MPa");
+}
+
+// Both pictures from one script: cracks_<label>.png from cracks_<label>.dat and its grains.
+std::string cracks_script(const DemDiagnosis& r) {
+  std::string out;
+  for (const auto& c : r.crack_runs) {
+    dem::CrackPicture p;
+    p.width_mm = 1e3 * c.width_m, p.height_mm = 1e3 * c.height_m;
+    p.png = fmt::format("cracks_{}.png", c.label);
+    p.grains = fmt::format("cracks_{}_grains.dat", c.label);
+    p.cracks = fmt::format("cracks_{}.dat", c.label);
+    p.written_by = "gbmlab diagnose --model dem-gbm";
+    p.title = fmt::format("{}: {}, seed {}: {} cracks, peak {} MPa", c.label, where_of(c), c.seed, count_of(c, "total"), g4(c.value_MPa));
+    out += crack_picture_script(p);
+  }
+  return out;
 }
 
 }  // namespace
@@ -66,6 +100,13 @@ nlohmann::json to_json(const DemDiagnosis& r) {
                                {"chi2_before", r.dem.chi2_before},
                                {"chi2_after", r.dem.chi2_after}}
                         : json{{"error", r.dem_error}}},
+          {"cracks", [&] {
+             json a = json::array();
+             for (const auto& c : r.crack_runs)
+               a.push_back({{"label", c.label}, {"response", c.response}, {"test", c.test}, {"seed", c.seed},
+                            {"value_MPa", c.value_MPa}, {"counts", c.cracks}, {"picture", fmt::format("cracks_{}.png", c.label)}});
+             return a;
+           }()},
           {"rounds", rounds},
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
           {"points", points},
@@ -156,6 +197,17 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     }
     out += "\n";
   }
+  if (r.crack_runs.size() == 2) {
+    const auto &base = r.crack_runs[0], &final = r.crack_runs[1];
+    out += fmt::format("## How the base and the final model break ({}, seed {})\n\n"
+                       "The same specimen tested to the end of the test in both; cracks at the end.\n\n"
+                       "| cracks | base | final |\n|---|---:|---:|\n",
+                       where_of(base), base.seed);
+    for (const auto& [kind, name] : kCrackKinds)
+      out += fmt::format("| {} | {} | {} |\n", name, count_of(base, kind), count_of(final, kind));
+    out += fmt::format("| peak (MPa) | {} | {} |\n\n![base](cracks_base.png) ![final](cracks_final.png)\n\n", g4(base.value_MPa),
+                       g4(final.value_MPa));
+  }
   out += "## Per row\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z | base (DEM) | final (DEM) |\n"
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t k = 0; k < r.observations.size(); ++k) {
@@ -169,7 +221,12 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
 }
 
 std::vector<std::string> dem_diagnosis_report_files(bool with_plot) {
-  std::vector<std::string> f{"diagnosis.md", "diagnosis.json", "disagreement.csv", "diagnosis.gp"};
+  std::vector<std::string> f{"diagnosis.md", "diagnosis.json", "disagreement.csv", "diagnosis.gp", "cracks.gp"};
+  for (const char* label : {"base", "final"}) {
+    f.push_back(fmt::format("cracks_{}.dat", label));
+    f.push_back(fmt::format("cracks_{}_grains.dat", label));
+    if (with_plot) f.push_back(fmt::format("cracks_{}.png", label));
+  }
   if (with_plot) f.push_back("diagnosis.png");
   return f;
 }
@@ -205,6 +262,19 @@ unset output
 )",
                                       added));
   if (with_plot) out.reserve("diagnosis.png");
+  if (r.crack_runs.empty()) return;
+  out.add("cracks.gp", cracks_script(r));
+  for (const auto& c : r.crack_runs) {
+    out.add(fmt::format("cracks_{}.dat", c.label), c.cracks_dat);
+    out.add(fmt::format("cracks_{}_grains.dat", c.label), c.grains_dat);
+    if (with_plot) out.reserve(fmt::format("cracks_{}.png", c.label));
+  }
+}
+
+std::vector<std::string> crack_pictures(const DemDiagnosis& r) {
+  std::vector<std::string> f;
+  for (const auto& c : r.crack_runs) f.push_back(fmt::format("cracks_{}.png", c.label));
+  return f;
 }
 
 }  // namespace gbmlab::reports

@@ -15,4 +15,4 @@ gbmlab_add_test(dem_engine SOURCES
   LINK gbmlab::dem_lab Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
 gbmlab_add_test(dem_lab SOURCES dem/lab_test.cpp dem/golden_test.cpp LABELS physics)
 gbmlab_add_test(calibration SOURCES calibration/calibration_test.cpp LABELS physics)
-gbmlab_add_test(dem_diagnosis SOURCES dem_diagnosis/dem_gbm_test.cpp LABELS physics)
+gbmlab_add_test(dem_diagnosis SOURCES dem_diagnosis/dem_gbm_test.cpp LINK gbmlab::reports gbmlab::dem_lab LABELS physics)

@@ -1,6 +1,7 @@
 #include "dem/lab/lab_output.hpp"
 
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -184,12 +185,12 @@ unset output
                      fmt::arg("W", W), fmt::arg("H", H));
 }
 
-std::string cracks_gnuplot_data(const LabResult& r, double length) {
-  // A crack is drawn along its plane (perpendicular to its normal), `length` long, centred on
-  // the contact: x y dx dy in mm, then its type 0..3 (inter tensile, inter shear, intra tensile,
-  // intra shear).
+std::string cracks_gnuplot_data(const LabResult& r, const Specimen& s) {
+  // A crack is drawn along its plane (perpendicular to its normal), a mean particle diameter
+  // long, centred on the contact: x y dx dy in mm, then its type 0..3 (inter tensile, inter shear,
+  // intra tensile, intra shear).
   std::string out = "# x_mm y_mm dx_mm dy_mm type\n";
-  const double h = 0.5 * 1e3 * length;
+  const double h = 1e3 * std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size());
   for (const auto& e : r.events) {
     const int type = (e.kind == ContactKind::joint ? 0 : 2) + (e.mode == BreakMode::shear ? 1 : 0);
     out += fmt::format("{} {} {} {} {}\n", 1e3 * e.x - h * -e.ny, 1e3 * e.y - h * e.nx, 2 * h * -e.ny, 2 * h * e.nx, type);
@@ -197,29 +198,36 @@ std::string cracks_gnuplot_data(const LabResult& r, double length) {
   return out;
 }
 
-std::string crack_picture_script(const LabResult& r, const Specimen& s) {
-  const double W = 1e3 * s.def.width, H = 1e3 * s.def.height;
-  const int picture_height = static_cast<int>(520 * H / W * 0.8) + 120;
-  return "# gnuplot script written by gbmlab dem test: cracks coloured as Bahrani et al.'s Figure 11\n" +
-         gnuplot_preamble("cracks.png", 520, picture_height, 10) + fmt::format(R"(set size ratio -1
+std::string crack_picture_script(const CrackPicture& p) {
+  const int picture_height = static_cast<int>(520 * p.height_mm / p.width_mm * 0.8) + 120;
+  return "# gnuplot script written by " + p.written_by + ": cracks coloured as Bahrani et al.'s Figure 11\n" +
+         gnuplot_preamble(p.png, 520, picture_height, 10) + fmt::format(R"(set size ratio -1
 set xrange [0:{W}]
 set yrange [0:{H}]
 set xlabel 'x (mm)'
 set ylabel 'y (mm)'
 set key outside bottom center horizontal
-set title '{name}{conf}: {n} cracks' noenhanced
+set title '{title}' noenhanced
 only(t) = ($5 == t ? $2 : NaN)
-plot 'grains.dat' using 1:2 with lines lc rgb '#bbbbbb' lw 0.5 notitle, \
-     'cracks.dat' using 1:(only(0)):3:4 with vectors nohead lc rgb '#ff69b4' lw 1.5 title 'inter-grain tensile', \
+plot '{grains}' using 1:2 with lines lc rgb '#bbbbbb' lw 0.5 notitle, \
+     '{cracks}' using 1:(only(0)):3:4 with vectors nohead lc rgb '#ff69b4' lw 1.5 title 'inter-grain tensile', \
      '' using 1:(only(1)):3:4 with vectors nohead lc rgb '#000000' lw 1.5 title 'inter-grain shear', \
      '' using 1:(only(2)):3:4 with vectors nohead lc rgb '#e31a1c' lw 1.5 title 'intra-grain tensile', \
      '' using 1:(only(3)):3:4 with vectors nohead lc rgb '#1f78b4' lw 1.5 title 'intra-grain shear'
 unset output
 )",
-                     fmt::arg("W", W), fmt::arg("H", H),
-                     fmt::arg("name", lab_test_name(r.def.test)),
-                     fmt::arg("conf", r.def.test == LabTest::biaxial ? fmt::format(" at sigma3 = {:g} MPa", to_MPa(r.def.sigma3)) : ""),
-                     fmt::arg("n", r.events.size()));
+                                                                        fmt::arg("W", p.width_mm), fmt::arg("H", p.height_mm),
+                                                                        fmt::arg("title", p.title), fmt::arg("grains", p.grains),
+                                                                        fmt::arg("cracks", p.cracks));
+}
+
+std::string crack_picture_script(const LabResult& r, const Specimen& s) {
+  CrackPicture p;
+  p.width_mm = 1e3 * s.def.width, p.height_mm = 1e3 * s.def.height;
+  p.title = fmt::format("{}{}: {} cracks", lab_test_name(r.def.test),
+                        r.def.test == LabTest::biaxial ? fmt::format(" at sigma3 = {:g} MPa", to_MPa(r.def.sigma3)) : "",
+                        r.events.size());
+  return crack_picture_script(p);
 }
 
 }  // namespace gbmlab::dem

@@ -36,7 +36,17 @@ std::string cracks_vtk(const LabResult& r);
 std::string grains_gnuplot_data(const Specimen& s);  // polygons, blank-line separated, with size class
 std::string particles_gnuplot_data(const World& w);  // x y r
 std::string specimen_picture_script(const Specimen& s);  // specimen.png from grains.dat, particles.dat
-std::string cracks_gnuplot_data(const LabResult& r, double length);  // segments, `length` [m] long
-std::string crack_picture_script(const LabResult& r, const Specimen& s);  // cracks.png from grains.dat, cracks.dat
+std::string cracks_gnuplot_data(const LabResult& r, const Specimen& s);  // segments a mean particle diameter long
+
+// A crack picture: grains in grey, cracks coloured by kind, from the named data files.
+struct CrackPicture {
+  std::string title;                 // e.g. "biaxial at sigma3 = 10 MPa: 412 cracks"
+  double width_mm = 0, height_mm = 0;  // the specimen
+  std::string png = "cracks.png", grains = "grains.dat", cracks = "cracks.dat";
+  std::string written_by = "gbmlab dem test";
+};
+std::string crack_picture_script(const CrackPicture& p);
+// The test's own: cracks.png from grains.dat and cracks.dat, titled by the test and its count.
+std::string crack_picture_script(const LabResult& r, const Specimen& s);
 
 }  // namespace gbmlab::dem

@@ -14,9 +14,14 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/output_files.hpp"
 #include "tests/input_error_of.hpp"
+#include "dem/lab/lab_output.hpp"
 #include "dem/lab/material.hpp"
 #include "dem_diagnosis/dem_gbm.hpp"
+#include "reports/dem_diagnosis_report.hpp"
+#include "reports/gnuplot.hpp"
 #include "rockmass/lab_data.hpp"
 
 using namespace gbmlab;
@@ -296,6 +301,51 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   REQUIRE(d.observations.front().group == "tension");
   const double measured_sigma_t = d.observations.front().value;
   CHECK(std::abs(d.dem_final_responses.front() - measured_sigma_t) < std::abs(d.dem_base_responses.front() - measured_sigma_t));
+
+  // How base and final break: the highest confinement's test on the model's first seed, a replay
+  // of that seed's test in the null design and in the final fit's confirmation (the same
+  // strength to the bit), with its crack data. The damage unbonds boundaries before the test, so
+  // fewer boundaries are left to crack.
+  REQUIRE(d.crack_runs.size() == 2);
+  auto strength_of = [&](const std::string& run) {
+    return dem::load_lab_summary(t.model.out / "runs" / run / "evaluations" / "e000" / "seed1" / "biaxial_10MPa" / "summary.json")
+        .at("sigma1_MPa")
+        .get<double>();
+  };
+  const auto &base_cracks = d.crack_runs[0], &final_cracks = d.crack_runs[1];
+  CHECK(base_cracks.label == "base");
+  CHECK(base_cracks.value_MPa == strength_of("null"));
+  CHECK(final_cracks.value_MPa == strength_of("confirm_final"));
+  for (const auto& c : d.crack_runs) {
+    CHECK(c.response == "sigma1_MPa@10");
+    CHECK(c.test == "biaxial_10MPa");
+    CHECK(c.seed == 1);
+    CHECK(c.cracks.at("total") > 0);
+    CHECK(c.cracks.at("total") ==
+          c.cracks.at("inter_tensile") + c.cracks.at("inter_shear") + c.cracks.at("intra_tensile") + c.cracks.at("intra_shear"));
+    // One line per crack under the header; grains as blank-line separated polygons.
+    CHECK(std::count(c.cracks_dat.begin(), c.cracks_dat.end(), '\n') == c.cracks.at("total") + 1);
+    CHECK(c.grains_dat.find("\n\n") != std::string::npos);
+  }
+  const int inter_base = base_cracks.cracks.at("inter_tensile") + base_cracks.cracks.at("inter_shear");
+  const int inter_final = final_cracks.cracks.at("inter_tensile") + final_cracks.cracks.at("inter_shear");
+  CHECK(inter_final < inter_base);
+  MESSAGE("inter-grain cracks at sigma3 = 10 MPa: base ", inter_base, ", damaged ", inter_final);
+
+  // The report: the crack table and both pictures beside the diagnosis.
+  const auto report = t.model.out / "report";
+  std::filesystem::remove_all(report);
+  OutputSet files(report, false);
+  const bool plot = reports::gnuplot_available();
+  reports::add_dem_diagnosis_report(files, d, plot);
+  files.commit();
+  if (plot) reports::run_gnuplot(report, "cracks.gp", reports::crack_pictures(d));
+  const auto text = read_file(report / "diagnosis.md");
+  CHECK(text.find("## How the base and the final model break (sigma3 = 10 MPa, seed 1)") != std::string::npos);
+  CHECK(text.find(fmt::format("| total | {} | {} |", base_cracks.cracks.at("total"), final_cracks.cracks.at("total"))) != std::string::npos);
+  CHECK(read_file(report / "cracks_final.dat") == final_cracks.cracks_dat);
+  for (const auto& name : reports::dem_diagnosis_report_files(plot))
+    if (name != "diagnosis.png") CHECK_MESSAGE(std::filesystem::exists(report / name), name);
   MESSAGE("run by the DEM: chi-square ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
           d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
           " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
