@@ -662,19 +662,20 @@ Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<dou
 // chi-square), not by the measured value (Neyman's): a row's scatter is cv times its expectation,
 // and under the null that is the null's fit. Scaled by the measured value, a row above the model
 // gets the larger sigma, so an effect that strengthens the rock (friction, roughness) hides in
-// its own data while one that weakens it stands out. The first pass, on the measured values,
-// only finds the null fit; `observations` are left with the sigmas of the second, `expected` with
-// what they were scaled by (the measured values when the null's prediction failed). The reported
-// intervals are at the same scale: wide when a large effect moves a row far from the null.
+// its own data while one that weakens it stands out. The null is found first with the noise
+// scaled by the measured values; `observations` are left with the sigmas of the diagnosis,
+// `expected` with what they were scaled by (the measured values when the null's prediction
+// failed). The reported intervals are at the same scale: wide when a large effect moves a row far
+// from the null.
 fitting::Diagnosis diagnose_scaled(const DemGbmModel& model, std::vector<fitting::Observation>& observations,
                                    const fitting::DiagnoseDef& def, std::vector<double>& expected) {
   const auto as_given = observations;
   set_noise(model, observations);
-  auto first = fitting::diagnose(model, observations, def);
+  const auto null = fitting::fit_null(model, observations, def);
   expected.assign(observations.size(), 0);
-  if (first.rounds.empty() || !model.predict(observations, first.rounds.front().null_fit.values, expected)) {
+  if (null.values.empty() || !model.predict(observations, null.values, expected)) {
     for (std::size_t i = 0; i < observations.size(); ++i) expected[i] = observations[i].value;
-    return first;
+    return fitting::diagnose(model, observations, def);
   }
   observations = as_given;
   set_noise(model, observations, expected);

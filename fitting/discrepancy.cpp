@@ -342,20 +342,65 @@ struct RowTest {
   double statistic = 0, p_value = 1;
 };
 
-std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyModel& model, std::span<const Observation> obs,
-                                                           const DiagnoseDef& def) {
+// The model's parameter layout; InputError for an effect declared twice or with no parameters.
+Layout layout_of(const DiscrepancyModel& model) {
   Layout L;
   L.base = model.base_parameters();
   L.effects = model.effects();
-  std::size_t largest = 0;
   std::set<std::string> names;
   for (const auto& e : L.effects) {
     if (!names.insert(e.name).second) throw_input_error("", 0, "effects", "effect '{}' is declared twice", e.name);
     if (e.parameters.empty()) throw_input_error("", 0, "effects", "effect '{}' has no parameters", e.name);
     L.offset.push_back(L.base.size() + L.size);
     L.size += e.parameters.size();
-    largest = std::max(largest, e.parameters.size());
   }
+  return L;
+}
+
+bool error_model_estimated(std::span<const Observation> obs) {
+  return std::any_of(obs.begin(), obs.end(), [](const Observation& o) { return !o.sigma_given; });
+}
+
+void check_rows(std::span<const Observation> obs) {
+  for (const auto& o : obs)
+    if (!(o.sigma > 0) || !std::isfinite(o.value))
+      throw_input_error("", o.line, "sigma", "observation '{}' needs a finite value and a positive sigma", o.label);
+}
+
+// The error model of a fit's residuals (normalised by the rows' sigmas), written into the rows.
+ErrorModel refit_error_model(std::vector<Observation>& rows, const FitResult& fit, const DiagnoseDef& def) {
+  std::vector<double> e(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) e[i] = fit.residuals[i] * rows[i].sigma;
+  return fit_error_model(rows, e, fit.n_free, def.loss, def.loss_scale);
+}
+
+// A null fit (the base with the active effects), and with an estimated error model: its error
+// model, then the null again with the new sigmas, until they settle (a few passes: the weights
+// move the fit only a little). `work`'s sigmas are left at the last error model's.
+FitResult fit_settled(const CachedModel& cached, std::vector<Observation>& work, const Layout& L,
+                      const std::set<std::size_t>& active, const std::vector<double>& from, const DiagnoseDef& def,
+                      ErrorModel& em) {
+  const bool estimated = error_model_estimated(work);
+  const std::size_t n = work.size();
+  auto fit = fit_active(cached, work, L, active, from, def);
+  for (int pass = 0; estimated && pass < 4 && !fit.residuals.empty(); ++pass) {
+    std::vector<double> before(n);
+    for (std::size_t i = 0; i < n; ++i) before[i] = work[i].sigma;
+    em = refit_error_model(work, fit, def);
+    fit = fit_active(cached, work, L, active, fit.values, def);
+    double change = 0;
+    for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(work[i].sigma / before[i] - 1));
+    if (change < 0.01) break;
+  }
+  return fit;
+}
+
+std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyModel& model, std::span<const Observation> obs,
+                                                           const DiagnoseDef& def) {
+  const Layout L = layout_of(model);
+  std::size_t largest = 0;
+  std::set<std::string> names;
+  for (const auto& e : L.effects) names.insert(e.name), largest = std::max(largest, e.parameters.size());
   std::set<std::size_t> allowed;
   for (const auto& name : def.candidates) {
     if (!names.count(name))
@@ -365,15 +410,13 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
   }
   if (def.candidates.empty())
     for (std::size_t e = 0; e < L.effects.size(); ++e) allowed.insert(e);
-  const bool estimated = std::any_of(obs.begin(), obs.end(), [](const Observation& o) { return !o.sigma_given; });
+  const bool estimated = error_model_estimated(obs);
   const std::size_t needed = free_base(L) + largest + 2 + (estimated ? kErrorModelConstants : 0);
   if (obs.size() < needed)
     throw_input_error("", 0, "observations",
                       "{} measurements cannot discriminate between the candidate effects: at least {} are needed",
                       obs.size(), needed);
-  for (const auto& o : obs)
-    if (!(o.sigma > 0) || !std::isfinite(o.value))
-      throw_input_error("", o.line, "sigma", "observation '{}' needs a finite value and a positive sigma", o.label);
+  check_rows(obs);
   // Per-row z of a fit: its residuals, or with correlated rows (whose residuals are decorrelated
   // combinations) each row's own (prediction - value) / sigma.
   const bool correlated = Decorrelation(obs).on();
@@ -390,26 +433,8 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
     throw_input_error("", 0, "parameters", "the base model cannot be evaluated at its given parameters");
   const std::size_t n = work.size();
 
-  // A null fit, and with an estimated error model: its error model, then the null again with the
-  // new sigmas, until they settle (a few passes: the weights move the fit only a little).
-  // The error model of a fit's residuals (normalised by the rows' sigmas), written into the rows.
-  auto refit_error_model = [&](std::vector<Observation>& rows, const FitResult& fit) {
-    std::vector<double> e(n);
-    for (std::size_t i = 0; i < n; ++i) e[i] = fit.residuals[i] * rows[i].sigma;
-    return fit_error_model(rows, e, fit.n_free, def.loss, def.loss_scale);
-  };
   auto fit_null = [&](const std::set<std::size_t>& active, const std::vector<double>& from, ErrorModel& em) {
-    auto fit = fit_active(cached, work, L, active, from, def);
-    for (int pass = 0; estimated && pass < 4 && !fit.residuals.empty(); ++pass) {
-      std::vector<double> before(n);
-      for (std::size_t i = 0; i < n; ++i) before[i] = work[i].sigma;
-      em = refit_error_model(work, fit);
-      fit = fit_active(cached, work, L, active, fit.values, def);
-      double change = 0;
-      for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(work[i].sigma / before[i] - 1));
-      if (change < 0.01) break;
-    }
-    return fit;
+    return fit_settled(cached, work, L, active, from, def, em);
   };
   // Information criteria: with known sigmas the chi-square; with an estimated error model the
   // residual variance is profiled out (n ln(RSS/n)).
@@ -461,7 +486,7 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
         // Both models judged in the candidate's error model: the null's, estimated on its own
         // residuals, takes the effect's misfit in as noise and so hides the effect it would test.
         std::vector<Observation> alt(work);
-        refit_error_model(alt, s.fit);
+        refit_error_model(alt, s.fit, def);
         auto refit = fit_active(cached, alt, L, with, s.fit.values, def);
         const auto null_alt = fit_active(cached, alt, L, active, r.null_fit.values, def);
         if (!refit.residuals.empty() && !null_alt.residuals.empty()) {
@@ -577,6 +602,16 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
 }
 
 }  // namespace
+
+FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {
+  detail::gsl_errors_as_results();
+  const Layout L = layout_of(model);
+  check_rows(obs);
+  std::vector<Observation> work(obs.begin(), obs.end());
+  const CachedModel cached(model, work);
+  ErrorModel em;
+  return fit_settled(cached, work, L, {}, given_parameters(model), def, em);
+}
 
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {
   detail::gsl_errors_as_results();

@@ -192,6 +192,11 @@ struct Diagnosis {
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> observations,
                    const DiagnoseDef& def = {});
 
+// The first round's null fit of diagnose() on the same rows: the base refitted from its given
+// values with every effect absent (with an estimated error model, until its sigmas settle), the
+// same bits. For a caller that scales the rows' noise by the null's prediction before diagnosing.
+FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> observations, const DiagnoseDef& def = {});
+
 // The error model that best explains residuals e (prediction - value) of the observations whose
 // sigma is not given, after a fit with k free parameters; their sigma is set from it. With a
 // robust loss (huber, cauchy at loss_scale sigmas) the scale is that loss's M-estimate, made

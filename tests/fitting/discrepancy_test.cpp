@@ -165,6 +165,24 @@ TEST_CASE("discrepancy: with the error model estimated (no sigma given), noise g
   CHECK(d.error_model.sigma_abs == approx(0.1).epsilon(0.35));
 }
 
+TEST_CASE("discrepancy: fit_null is the first round's null fit of diagnose to the bit, with sigmas given or estimated") {
+  const Toy toy;
+  auto obs = data(0.05, 0, 5, 4);
+  auto estimated = obs;
+  for (auto& o : estimated) o.sigma_given = false, o.sigma = 1.0;
+  for (const auto* rows : {&obs, &estimated}) {
+    const auto null = fit_null(toy, *rows);
+    const auto d = diagnose(toy, *rows);
+    REQUIRE_FALSE(d.rounds.empty());
+    CHECK(null.values == d.rounds.front().null_fit.values);
+    CHECK(null.residuals == d.rounds.front().null_fit.residuals);
+    CHECK(null.values[2] == 0);  // every effect absent
+    CHECK(null.values[1] > 1.5);  // the base refitted (given b = 1; the data's slope is 2 and more)
+  }
+  obs[3].sigma = 0;
+  CHECK_THROWS_AS(fit_null(toy, obs), gbmlab::InputError);
+}
+
 TEST_CASE("discrepancy: a bad row that hides an effect is set aside and the effect named, one that changes nothing is kept") {
   const Toy toy;
   auto lab_file = [](double c, unsigned seed, bool bad_row) {
