@@ -663,23 +663,24 @@ Gaps gaps_of(const std::vector<fitting::Observation>& obs, const std::vector<dou
 // and under the null that is the null's fit. Scaled by the measured value, a row above the model
 // gets the larger sigma, so an effect that strengthens the rock (friction, roughness) hides in
 // its own data while one that weakens it stands out. The null is found first with the noise
-// scaled by the measured values; `observations` are left with the sigmas of the diagnosis,
-// `expected` with what they were scaled by (the measured values when the null's prediction
-// failed). The reported intervals are at the same scale: wide when a large effect moves a row far
-// from the null.
-fitting::Diagnosis diagnose_scaled(const DemGbmModel& model, std::vector<fitting::Observation>& observations,
-                                   const fitting::DiagnoseDef& def, std::vector<double>& expected) {
+// scaled by the measured values. Returns the diagnosis and, per row, what its noise was scaled by
+// (the measured values when the null's prediction failed); `observations` are left with the
+// diagnosis' sigmas. The reported intervals are at the same scale: wide when a large effect moves
+// a row far from the null.
+std::pair<fitting::Diagnosis, std::vector<double>> diagnose_scaled(const DemGbmModel& model,
+                                                                   std::vector<fitting::Observation>& observations,
+                                                                   const fitting::DiagnoseDef& def) {
   const auto as_given = observations;
   set_noise(model, observations);
   const auto null = fitting::fit_null(model, observations, def);
-  expected.assign(observations.size(), 0);
+  std::vector<double> expected(observations.size());
   if (null.values.empty() || !model.predict(observations, null.values, expected)) {
     for (std::size_t i = 0; i < observations.size(); ++i) expected[i] = observations[i].value;
-    return fitting::diagnose(model, observations, def);
+    return {fitting::diagnose(model, observations, def), expected};
   }
   observations = as_given;
   set_noise(model, observations, expected);
-  return fitting::diagnose(model, observations, def);
+  return {fitting::diagnose(model, observations, def), expected};
 }
 
 // The row whose test the crack pictures show: the highest confinement simulated, where the
@@ -713,7 +714,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
                       "least {}",
                       out.observations.size(), k, k + 2);
   model.build();
-  out.diagnosis = diagnose_scaled(model, out.observations, serial(def.diagnose), out.noise_scale_MPa);
+  std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, serial(def.diagnose));
   out.catalogue = model.catalogue();
   out.seed_cv = model.seed_cv();
   out.seed_correlation = model.seed_correlation();
@@ -843,8 +844,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       }
       const DemGbmModel& fit_model = *models[(t - 1) % models.size()];
       trial.model_first_seed = fit_model.def().first_seed;
-      std::vector<double> scale;
-      const auto d = diagnose_scaled(fit_model, obs, serial(def.diagnose), scale);
+      const auto d = diagnose_scaled(fit_model, obs, serial(def.diagnose)).first;
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
       if (std::find(d.added.begin(), d.added.end(), truth) != d.added.end()) {  // else its parameter was not fitted
