@@ -277,10 +277,11 @@ double loss_consistency(Loss loss, double k) {
 
 }  // namespace
 
-double sigma_of(const ErrorModel& m, const Observation& o) {
+double sigma_of(const ErrorModel& m, const Observation& o, std::optional<double> expected) {
   if (o.sigma_given || !m.estimated) return o.sigma;
   const double c = std::max(m.relative, o.min_relative);
-  return o.informs_error ? std::sqrt(m.sigma_abs * m.sigma_abs + c * c * o.value * o.value) : std::max(c * std::abs(o.value), 1e-9);
+  const double y = expected ? *expected : o.value;
+  return o.informs_error ? std::sqrt(m.sigma_abs * m.sigma_abs + c * c * y * y) : std::max(c * std::abs(y), 1e-9);
 }
 
 ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double> e, std::size_t k, Loss loss,
@@ -302,7 +303,11 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
   // Residual variance is biased low by the fitted parameters: scale by n / (n - k).
   const double dof_factor = n > static_cast<double>(k) + 1 ? n / (n - static_cast<double>(k)) : 2.0;
   std::vector<double> scale;
-  for (auto i : idx) scale.push_back(std::abs(obs[i].value));
+  // The relative part scales with a row's expectation, the fit's prediction (value + e), not with
+  // the measured value: scaled by the data, a row measured high gets the larger sigma and so
+  // hides the effect that put it there (Neyman's chi-square against Pearson's).
+  auto expected = [&](std::size_t i) { return obs[i].value + e[i]; };
+  for (auto i : idx) scale.push_back(std::abs(expected(i)));
   std::nth_element(scale.begin(), scale.begin() + static_cast<std::ptrdiff_t>(scale.size() / 2), scale.end());
   const double typical = std::max(scale[scale.size() / 2], 1e-9);
   const double a_lo = 1e-4 * typical, a_hi = 10 * typical, c_lo = 1e-4, c_hi = 1.0;
@@ -314,7 +319,7 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
     const auto [a, c] = unpack(v);
     double f = 0;
     for (auto i : idx) {
-      const double s2 = a * a + c * c * obs[i].value * obs[i].value;
+      const double s2 = a * a + c * c * expected(i) * expected(i);
       f += (loss == Loss::squared ? 0.5 * e[i] * e[i] * dof_factor / s2
                                   : loss_rho(loss, loss_scale, e[i] * std::sqrt(dof_factor / s2)) / consistency) +
            0.5 * std::log(s2);
@@ -329,7 +334,7 @@ ErrorModel fit_error_model(std::vector<Observation>& obs, std::span<const double
     if (best.x.empty() || r.f < best.f) best = std::move(r);
   }
   std::tie(m.sigma_abs, m.relative) = unpack(best.x);
-  for (auto& o : obs) o.sigma = sigma_of(m, o);
+  for (std::size_t i = 0; i < obs.size(); ++i) obs[i].sigma = sigma_of(m, obs[i], expected(i));
   return m;
 }
 
@@ -649,12 +654,12 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
     std::tie(d, worst) = std::move(next);
   }
   if (set_aside > 0) {  // every row in the per-point vectors and the gaps again, the set-aside ones predicted
-    std::vector<double> sigma(obs.size());
-    for (std::size_t i = 0; i < obs.size(); ++i) sigma[i] = sigma_of(d.error_model, obs[i]);
-    for (std::size_t j = 0; j < used.size(); ++j) sigma[row_of[j]] = d.sigma[j];
     std::vector<double> base(obs.size()), final(obs.size());
     if (!model.predict(obs, given_parameters(model), base) || !model.predict(obs, d.final_fit.values, final))
       throw_input_error("", 0, "parameters", "the model cannot be evaluated on the rows set aside");
+    std::vector<double> sigma(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) sigma[i] = sigma_of(d.error_model, obs[i], final[i]);
+    for (std::size_t j = 0; j < used.size(); ++j) sigma[row_of[j]] = d.sigma[j];
     double before = 0, after = 0;
     d.base_z.assign(obs.size(), 0);
     for (std::size_t i = 0; i < obs.size(); ++i) {

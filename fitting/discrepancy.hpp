@@ -45,7 +45,7 @@ struct Observation {
   double sigma = 0;    // measurement standard deviation, > 0: given, or a start the error model refines
   bool sigma_given = false;  // from the data (a sd column): kept; else estimated with the model
   // A row of a kind too rare to estimate its own scatter (one tension test among triaxial ones)
-  // does not inform the error model; its sigma is max(relative, min_relative) |value|.
+  // does not inform the error model; its sigma is max(relative, min_relative) |y|, y its expectation.
   bool informs_error = true;
   double min_relative = 0;   // [-]
   std::size_t line = 0;
@@ -64,7 +64,9 @@ struct Observation {
 // (relative y_i)^2, estimated by maximum likelihood on the residuals of each null fit (with the
 // degrees-of-freedom correction n / (n - k)), replicates included. Lab scatter is roughly
 // proportional to strength, so one absolute sigma for rows that differ tenfold would call
-// ordinary scatter at high confinement a disagreement.
+// ordinary scatter at high confinement a disagreement. y_i is the row's expectation, the fit's
+// prediction (Pearson's chi-square), not its measured value (Neyman's): scaled by the data, a row
+// measured high gets the larger sigma and so hides the effect that put it there.
 struct ErrorModel {
   bool estimated = false;       // false: every observation gave its sigma (chi-square tests)
   double sigma_abs = 0;         // [response units]
@@ -198,18 +200,19 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
 FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> observations, const DiagnoseDef& def = {});
 
 // The error model that best explains residuals e (prediction - value) of the observations whose
-// sigma is not given, after a fit with k free parameters; their sigma is set from it. With a
-// robust loss (huber, cauchy at loss_scale sigmas) the scale is that loss's M-estimate, made
-// consistent at normal scatter: an outlier row inflates every sigma far less before the loss can
-// down-weight it.
+// sigma is not given, after a fit with k free parameters; their sigma is set from it, at their
+// prediction value + e. With a robust loss (huber, cauchy at loss_scale sigmas) the scale is that
+// loss's M-estimate, made consistent at normal scatter: an outlier row inflates every sigma far
+// less before the loss can down-weight it.
 ErrorModel fit_error_model(std::vector<Observation>& observations, std::span<const double> residuals, std::size_t k,
                            Loss loss = Loss::squared, double loss_scale = 2.0);
 
 // The model as given: base parameters at their values, every effect absent.
 std::vector<double> given_parameters(const DiscrepancyModel& model);
 
-// An observation's sigma under an error model: its own when given, else the model's at its value.
-double sigma_of(const ErrorModel& m, const Observation& o);
+// An observation's sigma under an error model: its own when given, else the model's at its
+// expectation (a prediction; without one, its measured value).
+double sigma_of(const ErrorModel& m, const Observation& o, std::optional<double> expected = {});
 
 // Normalised residuals (prediction - value) / sigma of the observations, decorrelated in place:
 // r <- L^-1 r with L L' the rows' error correlation (from `shared`), so that their sum of squares

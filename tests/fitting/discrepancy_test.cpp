@@ -100,17 +100,19 @@ TEST_CASE("discrepancy: bad requests are refused") {
 
 TEST_CASE("discrepancy: the error model is estimated: proportional scatter as relative, constant as absolute") {
   std::mt19937 rng(11);
+  // Rows scattered about their expectation y (the prediction, value + e): sd^2 = a^2 + (c y)^2.
   auto residuals = [&](double absolute, double relative, std::vector<Observation>& obs) {
     std::vector<double> e;
     obs.clear();
     for (int k = 0; k < 400; ++k) {
+      const double y = 10 + 190.0 * k / 399;  // a tenfold range, as intact and rock-mass rows
+      const double sd = std::sqrt(absolute * absolute + relative * relative * y * y);
+      e.push_back(std::normal_distribution<double>(0, sd)(rng));
       Observation o;
       o.group = "g";
-      o.value = 10 + 190.0 * k / 399;  // a tenfold range, as intact and rock-mass rows
+      o.value = y - e.back();
       o.x = k;
       obs.push_back(o);
-      const double sd = std::sqrt(absolute * absolute + relative * relative * o.value * o.value);
-      e.push_back(std::normal_distribution<double>(0, sd)(rng));
     }
     return e;
   };
@@ -126,6 +128,15 @@ TEST_CASE("discrepancy: the error model is estimated: proportional scatter as re
   m = fit_error_model(obs, e, 0);
   CHECK(m.sigma_abs == approx(2.0).epsilon(0.1));
   CHECK(m.relative < 0.005);
+  // The relative part scales with a row's expectation, not with its data: of two rows expected at
+  // the same value, the one measured 30 % above it gets the same sigma, not a 30 % larger one.
+  e = residuals(0, 0.05, obs);
+  const double y100 = obs[100].value + e[100];
+  obs[100].value = y100, e[100] = 0;
+  obs[101].value = 1.3 * y100, e[101] = y100 - obs[101].value;
+  m = fit_error_model(obs, e, 0);
+  CHECK(obs[101].sigma == approx(obs[100].sigma));
+  CHECK(obs[100].sigma == approx(std::hypot(m.sigma_abs, m.relative * y100)));
   // A given sigma is kept.
   e = residuals(0, 0.05, obs);
   obs[0].sigma = 7, obs[0].sigma_given = true;
@@ -137,11 +148,15 @@ TEST_CASE("discrepancy: the error model is estimated: proportional scatter as re
   e = residuals(0, 0.05, obs);
   CHECK(fit_error_model(obs, e, 0, Loss::huber, 2.0).relative == approx(0.05).epsilon(0.1));
   CHECK(fit_error_model(obs, e, 0, Loss::cauchy, 2.0).relative == approx(0.05).epsilon(0.1));
-  for (int k : {50, 150, 250, 350}) e[k] = 20 * 0.05 * obs[k].value;
+  for (int k : {50, 150, 250, 350}) {  // measured 20 sd above their expectation
+    const double y = obs[k].value + e[k];
+    e[k] = -20 * 0.05 * y, obs[k].value = y - e[k];
+  }
   const double normal = fit_error_model(obs, e, 0).relative;
   const double huber = fit_error_model(obs, e, 0, Loss::huber, 2.0).relative;
-  CHECK(normal > 2 * 0.05);         // 0.112
-  CHECK(huber < 0.6 * normal);        // 0.062: a Huber scale is bounded, not immune (its rho grows linearly)
+  MESSAGE("relative scatter with four rows 20 sd off: normal ", normal, ", Huber ", huber);
+  CHECK(normal > 2 * 0.05);
+  CHECK(huber < 0.6 * normal);  // a Huber scale is bounded, not immune (its rho grows linearly)
   CHECK(huber == approx(0.05).epsilon(0.3));
 }
 
