@@ -167,7 +167,8 @@ public:
   // specimens (common random numbers: its difference from the null design's runs is the point's,
   // not the packings'). The material as given is the null design's first point: no new run.
   std::map<std::string, double> confirm(std::span<const double> parameters, const std::string& label) const;
-  // The test of one row at a point, with its crack data, in runs/<label>/ (kept: a rerun reads it).
+  // The test of one row at a point, with its crack data, in runs/cracks_<label>/ (kept: a rerun
+  // with the same point reads it; another point's material differs, so it runs again).
   CrackRun crack_run(std::span<const double> parameters, const fitting::Observation& row, const std::string& label) const;
 
 private:

@@ -41,8 +41,9 @@ int count_of(const dem_diagnosis::CrackRun& c, const std::string& kind) {
 }
 
 std::string where_of(const dem_diagnosis::CrackRun& c) {
-  return c.test == "ucs" ? std::string("UCS") : c.test == "tension" ? std::string("tension")
-                                                                      : fmt::format("sigma3 = {}", c.response.substr(c.response.find('@') + 1) + " MPa");
+  if (c.test == "ucs") return "UCS";
+  if (c.test == "tension") return "tension";
+  return fmt::format("sigma3 = {} MPa", c.response.substr(c.response.find('@') + 1));
 }
 
 // Both pictures from one script: cracks_<label>.png from cracks_<label>.dat and its grains.
