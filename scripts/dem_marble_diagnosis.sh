@@ -7,8 +7,8 @@
 #   scripts/dem_marble_diagnosis.sh [SIZE_MM] [EFFECTS]   (default 10x25, the calibration's size and
 #   seeds, and boundary_roughness,boundary_friction: 20 DEM points x 2 seeds x 6 tests, ~1 h on 2 cores,
 #   and the material as given on 8 scatter seeds, ~15 min more)
-# Runs are kept in runs/dem_marble_SIZE/ (a rerun resumes); the report (with the crack pictures of
-# the base and the final model; their data stay in the runs) -> reports/dem_diagnosis/marble_SIZE/.
+# Runs are kept in runs/dem_marble_SIZE/ (a rerun resumes); the report, with the crack pictures of
+# the base and the final model and their data -> reports/dem_diagnosis/marble_SIZE/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 size=${1:-10x25}
@@ -20,5 +20,5 @@ start=$(date +%s)
 build/gbmlab diagnose --model dem-gbm --material reports/calibration/granulated_35deg/calibrated.toml \
   --free smooth_joint.c_b_Pa=2e6:4e7 --measured data/lab/wombeyan_granulated.csv --effects "$effects" \
   --size-mm "$size" --seeds 2 --max-confinements 4 --out "$runs" --force 2> "$runs.log" > /dev/null
-cp "$runs"/diagnosis.{md,json,png,gp} "$runs"/disagreement.csv "$runs"/cracks{.gp,_base.png,_final.png} "$out/"
+cp "$runs"/diagnosis.{md,json,png,gp} "$runs"/disagreement.csv "$runs"/cracks{.gp,_base.png,_final.png,_base.dat,_final.dat,_base_grains.dat,_final_grains.dat} "$out/"
 echo "gbmlab dem marble diagnosis: $size mm, $effects, $(( $(date +%s) - start )) s -> $out/"
