@@ -4,6 +4,7 @@
 #include <memory>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/command.hpp"
 #include "app/options.hpp"
@@ -88,7 +89,7 @@ void run_dem_diagnose(const DiagnoseOptions& o, const fitting::DiagnoseDef& def)
     if (!cracks.empty()) reports::run_gnuplot(o.out, "cracks.gp", cracks);
   }
   fmt::print(stderr, "gbmlab: diagnosis written to {}/ (diagnosis.md, diagnosis.json, disagreement.csv{}{})\n", o.out,
-             with_plot ? ", diagnosis.png" : "", with_plot && !cracks.empty() ? ", cracks_base.png, cracks_final.png" : "");
+             with_plot ? ", diagnosis.png" : "", with_plot && !cracks.empty() ? fmt::format(", {}", fmt::join(cracks, ", ")) : "");
   print(o.as_json ? gbmlab::json_text(reports::to_json(result)) : reports::dem_diagnosis_markdown(result));
 }
 

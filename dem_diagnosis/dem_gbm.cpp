@@ -459,18 +459,25 @@ std::map<std::string, double> DemGbmModel::surrogate_error() const {
   return ss;
 }
 
-std::map<std::string, double> DemGbmModel::simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
-                                                    const std::string& label) const {
+calibration::Evaluation DemGbmModel::run_point(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
+                                               const std::string& label, bool replay,
+                                               const std::function<void(calibration::CalibrationDef&)>& adjust) const {
   const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
   auto cal = s.cal;
   cal.out = def_.out / "runs" / label;
+  if (adjust) adjust(cal);
   std::vector<double> v;
   for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
-  const auto e = calibration::evaluate_points(cal, {v}, 0, "point", first_seed, n_seeds);
-  ++simulated_, simulated_at_limit_ += e.front().at_strain_limit;
+  auto e = calibration::evaluate_points(cal, {v}, 0, "point", first_seed, n_seeds).front();
+  if (!replay) ++simulated_, simulated_at_limit_ += e.at_strain_limit;
   if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
-  if (!e.front().ok) throw NumericalFailure(fmt::format("{}: {}", label, e.front().error));
-  return e.front().responses;
+  if (!e.ok) throw NumericalFailure(fmt::format("{}: {}", label, e.error));
+  return e;
+}
+
+std::map<std::string, double> DemGbmModel::simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
+                                                    const std::string& label) const {
+  return run_point(parameters, first_seed, n_seeds, label, false, {}).responses;
 }
 
 std::map<std::string, double> DemGbmModel::confirm(std::span<const double> parameters, const std::string& label) const {
@@ -487,25 +494,19 @@ std::map<std::string, double> DemGbmModel::confirm(std::span<const double> param
 
 CrackRun DemGbmModel::crack_run(std::span<const double> parameters, const fitting::Observation& row,
                                 const std::string& label) const {
-  const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
   CrackRun c;
   c.label = label, c.response = response_name(row), c.seed = def_.first_seed;
   c.width_m = def_.width, c.height_m = def_.height;
-  auto cal = s.cal;
-  cal.out = def_.out / "runs" / fmt::format("cracks_{}", label);
-  cal.crack_data = true;
-  std::erase_if(cal.targets, [&](const calibration::Target& t) { return t.name != c.response; });
-  if (cal.targets.empty()) throw_input_error("", row.line, "row", "'{}' is not a response this model simulates", c.response);
-  c.test = calibration::test_name(cal.targets.front());
-  std::vector<double> v;
-  for (std::size_t k = 0; k < s.dims.size(); ++k) v.push_back(from_fit(s.keys[k], parameters[s.dims[k]]));
-  share_null_specimens(def_.out, cal.out.filename().string());
-  // A replay, not a new point: dem_points() does not count it.
-  const auto e = calibration::evaluate_points(cal, {v}, 0, "point", def_.first_seed, 1).front();
-  if (def_.stop && def_.stop->load()) throw Interrupted("interrupted; finished tests are kept: rerun the same command");
-  if (!e.ok) throw NumericalFailure(fmt::format("{} cracks: {}", label, e.error));
+  const auto run = fmt::format("cracks_{}", label);
+  share_null_specimens(def_.out, run);
+  const auto e = run_point(parameters, c.seed, 1, run, true, [&](calibration::CalibrationDef& cal) {
+    cal.crack_data = true;
+    std::erase_if(cal.targets, [&](const calibration::Target& t) { return t.name != c.response; });
+    if (cal.targets.empty()) throw_input_error("", row.line, "row", "'{}' is not a response this model simulates", c.response);
+    c.test = calibration::test_name(cal.targets.front());
+  });
   c.value_MPa = e.responses.at(c.response);
-  const auto dir = cal.out / "evaluations" / "e000" / fmt::format("seed{}", c.seed) / c.test;
+  const auto dir = def_.out / "runs" / run / "evaluations" / "e000" / fmt::format("seed{}", c.seed) / c.test;
   const auto summary = dem::load_lab_summary(dir / "summary.json");
   for (const auto& [kind, n] : summary.at("cracks").items()) c.cracks[kind] = n.get<int>();
   c.grains_dat = read_file(dir / "grains.dat");
@@ -674,12 +675,12 @@ std::pair<fitting::Diagnosis, std::vector<double>> diagnose_scaled(const DemGbmM
   set_noise(model, observations);
   const auto null = fitting::fit_null(model, observations, def);
   std::vector<double> expected(observations.size());
-  if (null.values.empty() || !model.predict(observations, null.values, expected)) {
+  if (!null.values.empty() && model.predict(observations, null.values, expected)) {
+    observations = as_given;
+    set_noise(model, observations, expected);
+  } else {
     for (std::size_t i = 0; i < observations.size(); ++i) expected[i] = observations[i].value;
-    return {fitting::diagnose(model, observations, def), expected};
   }
-  observations = as_given;
-  set_noise(model, observations, expected);
   return {fitting::diagnose(model, observations, def), expected};
 }
 

@@ -173,6 +173,12 @@ public:
 
 private:
   struct Subspace;
+  // One point's tests in runs/<label>/ with its subspace's definition, `adjust`ed (tests kept
+  // there are reused), counted in dem_points() unless a replay of tests already counted;
+  // Interrupted when stopped, NumericalFailure naming the label when a run failed.
+  calibration::Evaluation run_point(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
+                                    const std::string& label, bool replay,
+                                    const std::function<void(calibration::CalibrationDef&)>& adjust) const;
   Subspace& subspace(const std::vector<std::size_t>& active) const;
   DemModelDef def_;
   std::vector<DemEffect> effects_;

@@ -46,13 +46,15 @@ std::string where_of(const dem_diagnosis::CrackRun& c) {
   return fmt::format("sigma3 = {} MPa", c.response.substr(c.response.find('@') + 1));
 }
 
+std::string picture_of(const dem_diagnosis::CrackRun& c) { return fmt::format("cracks_{}.png", c.label); }
+
 // Both pictures from one script: cracks_<label>.png from cracks_<label>.dat and its grains.
 std::string cracks_script(const DemDiagnosis& r) {
   std::string out;
   for (const auto& c : r.crack_runs) {
     dem::CrackPicture p;
     p.width_mm = 1e3 * c.width_m, p.height_mm = 1e3 * c.height_m;
-    p.png = fmt::format("cracks_{}.png", c.label);
+    p.png = picture_of(c);
     p.grains = fmt::format("cracks_{}_grains.dat", c.label);
     p.cracks = fmt::format("cracks_{}.dat", c.label);
     p.written_by = "gbmlab diagnose --model dem-gbm";
@@ -105,7 +107,7 @@ nlohmann::json to_json(const DemDiagnosis& r) {
              json a = json::array();
              for (const auto& c : r.crack_runs)
                a.push_back({{"label", c.label}, {"response", c.response}, {"test", c.test}, {"seed", c.seed},
-                            {"value_MPa", c.value_MPa}, {"counts", c.cracks}, {"picture", fmt::format("cracks_{}.png", c.label)}});
+                            {"value_MPa", c.value_MPa}, {"counts", c.cracks}, {"picture", picture_of(c)}});
              return a;
            }()},
           {"rounds", rounds},
@@ -206,8 +208,10 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                        where_of(base), base.seed);
     for (const auto& [kind, name] : kCrackKinds)
       out += fmt::format("| {} | {} | {} |\n", name, count_of(base, kind), count_of(final, kind));
-    out += fmt::format("| peak (MPa) | {} | {} |\n\n![base](cracks_base.png) ![final](cracks_final.png)\n\n", g4(base.value_MPa),
-                       g4(final.value_MPa));
+    out += fmt::format("| peak (MPa) | {} | {} |\n\n", g4(base.value_MPa), g4(final.value_MPa));
+    std::vector<std::string> pictures;
+    for (const auto& c : r.crack_runs) pictures.push_back(fmt::format("![{}]({})", c.label, picture_of(c)));
+    out += fmt::format("{}\n\n", fmt::join(pictures, " "));
   }
   out += "## Per row\n\n| row | sigma3 MPa | measured | sigma | base | z | final | z | base (DEM) | final (DEM) |\n"
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -268,13 +272,13 @@ unset output
   for (const auto& c : r.crack_runs) {
     out.add(fmt::format("cracks_{}.dat", c.label), c.cracks_dat);
     out.add(fmt::format("cracks_{}_grains.dat", c.label), c.grains_dat);
-    if (with_plot) out.reserve(fmt::format("cracks_{}.png", c.label));
+    if (with_plot) out.reserve(picture_of(c));
   }
 }
 
 std::vector<std::string> crack_pictures(const DemDiagnosis& r) {
   std::vector<std::string> f;
-  for (const auto& c : r.crack_runs) f.push_back(fmt::format("cracks_{}.png", c.label));
+  for (const auto& c : r.crack_runs) f.push_back(picture_of(c));
   return f;
 }
 
