@@ -8,11 +8,10 @@
 
 #include <fmt/format.h>
 
-#include <boost/math/distributions/non_central_chi_squared.hpp>
-#include <boost/math/distributions/non_central_f.hpp>
 #include <gsl/gsl_cdf.h>
 
 #include "common/error.hpp"
+#include "fitting/power.hpp"
 
 namespace gbmlab::rockmass {
 namespace {
@@ -156,18 +155,6 @@ HiddenEffectCase make_hidden_effect_case(const std::string& effect, unsigned see
   return c;
 }
 
-double test_power(double lambda, std::size_t extra, double dof, bool estimated, double alpha_per) {
-  namespace bm = boost::math;
-  const double k = static_cast<double>(extra);
-  if (!(lambda >= 0) || extra == 0) return std::numeric_limits<double>::quiet_NaN();
-  if (lambda == 0) return alpha_per;  // the central test at its own level (Boost 1.74's noncentral F gives -0.99 there)
-  if (estimated) {
-    if (!(dof > 0)) return std::numeric_limits<double>::quiet_NaN();
-    return bm::cdf(bm::complement(bm::non_central_f_distribution<double>(k, dof, lambda), gsl_cdf_fdist_Qinv(alpha_per, k, dof)));
-  }
-  return bm::cdf(bm::complement(bm::non_central_chi_squared_distribution<double>(k, lambda), gsl_cdf_chisq_Qinv(alpha_per, k)));
-}
-
 HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def,
                                            const HiddenEffectCase* noise_free) {
   HiddenEffectOutcome out;
@@ -213,7 +200,7 @@ HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitt
         const double lambda = std::max(t.delta_chi2, 0.0);
         const auto candidates = d.rounds.front().ranking.size();
         out.size_lrt = std::sqrt(lambda);
-        out.test_power = test_power(lambda, s.extra, s.dof, d.rounds.front().error_model.estimated,
+        out.test_power = fitting::test_power(lambda, s.extra, s.dof, d.rounds.front().error_model.estimated,
                                     def.alpha / static_cast<double>(candidates));
       }
   }

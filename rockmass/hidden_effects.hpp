@@ -68,11 +68,6 @@ struct HiddenEffectOutcome {
 HiddenEffectOutcome run_hidden_effect_case(const HiddenEffectCase& c, const fitting::DiagnoseDef& def = {},
                                            const HiddenEffectCase* noise_free = nullptr);
 
-// P(reject) of a candidate's test at noncentrality lambda and level alpha_per: F(extra, dof) when
-// the error model is estimated, chi-square(extra) when every row gives its sigma (Boost.Math's
-// noncentral distributions). lambda = 0 gives alpha_per.
-double test_power(double lambda, std::size_t extra, double dof, bool estimated, double alpha_per);
-
 struct HiddenEffectSummary {
   std::vector<std::string> labels;                        // "none" then the catalogue
   std::map<std::string, std::map<std::string, int>> confusion;  // truth -> named -> count

@@ -1,5 +1,6 @@
 gbmlab_add_test(common SOURCES common/csv_test.cpp common/output_files_test.cpp common/cores_test.cpp)
-gbmlab_add_test(fitting SOURCES fitting/least_squares_test.cpp fitting/roots_test.cpp fitting/discrepancy_test.cpp fitting/surrogate_test.cpp)
+gbmlab_add_test(fitting SOURCES fitting/least_squares_test.cpp fitting/roots_test.cpp fitting/discrepancy_test.cpp fitting/power_test.cpp
+  fitting/surrogate_test.cpp)
 gbmlab_add_test(rockmass SOURCES
   rockmass/hoek_brown_test.cpp rockmass/reference_test.cpp rockmass/paper_numbers_test.cpp
   rockmass/mohr_coulomb_test.cpp rockmass/patton_test.cpp rockmass/lab_data_test.cpp

@@ -5,8 +5,6 @@
 
 #include <cmath>
 
-#include <gsl/gsl_cdf.h>
-#include <gsl/gsl_randist.h>
 
 #include "common/error.hpp"
 #include "rockmass/hidden_effects.hpp"
@@ -76,23 +74,7 @@ TEST_CASE("diagnose: with its error model estimated, the workflow keeps the powe
   CHECK(s.named_right.at("none") == s.trials.at("none"));
 }
 
-TEST_CASE("diagnose: the power of a candidate's test in closed form, and an effect's size from its noise-free twin") {
-  // At no effect a test rejects at its level; chi-square with one dof has the normal closed form.
-  CHECK(test_power(0, 1, 0, false, 0.01) == approx(0.01).epsilon(1e-6));
-  CHECK(test_power(0, 2, 9, true, 0.01) == approx(0.01).epsilon(1e-6));
-  const double c = gsl_cdf_chisq_Qinv(0.01, 1), z = 3;
-  CHECK(test_power(z * z, 1, 0, false, 0.01) ==
-        approx(gsl_cdf_ugaussian_P(z - std::sqrt(c)) + gsl_cdf_ugaussian_P(-z - std::sqrt(c))).epsilon(1e-6));
-  // Noncentral F as its Poisson mixture of beta tails (Johnson, Kotz & Balakrishnan, ch. 30).
-  const double d1 = 2, d2 = 10, lambda = 16, f = gsl_cdf_fdist_Qinv(0.01, d1, d2), x = d1 * f / (d1 * f + d2);
-  double mixture = 0;
-  for (unsigned j = 0; j < 200; ++j) mixture += gsl_ran_poisson_pdf(j, lambda / 2) * gsl_cdf_beta_Q(x, d1 / 2 + j, d2 / 2);
-  CHECK(test_power(lambda, 2, d2, true, 0.01) == approx(mixture).epsilon(1e-6));
-  // Estimating the noise costs power, the less the more rows; two dof less than one at the same size.
-  CHECK(test_power(9, 1, 5, true, 0.01) < test_power(9, 1, 50, true, 0.01));
-  CHECK(test_power(9, 1, 50, true, 0.01) < test_power(9, 1, 0, false, 0.01));
-  CHECK(test_power(9, 2, 0, false, 0.01) < test_power(9, 1, 0, false, 0.01));
-
+TEST_CASE("diagnose: an effect's size from its noise-free twin") {
   // The twin has the file's rows without their noise, each stating its sd.
   TrialVariant v;
   for (const auto& t : trial_variants())
