@@ -386,6 +386,20 @@ std::size_t DemGbmModel::tests_at_strain_limit() const {
   return n + simulated_at_limit_;
 }
 
+std::pair<std::size_t, double> DemGbmModel::kept_tests() const {
+  std::size_t n = 0;
+  double seconds = 0;
+  const auto runs = def_.out / "runs";
+  if (!fs::exists(runs)) return {0, 0.0};
+  for (const auto& entry : fs::recursive_directory_iterator(runs)) {
+    if (entry.path().filename() != "summary.json") continue;
+    const auto summary = dem::load_lab_summary(entry.path());
+    ++n;
+    if (const auto t = summary.find("wall_time_s"); t != summary.end() && t->is_number()) seconds += t->get<double>();
+  }
+  return {n, seconds};
+}
+
 bool DemGbmModel::predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
                           std::span<double> responses) const {
   const auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
@@ -747,8 +761,10 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
     out.dem_error = e.what();
   }
+  out.power = fitting::power_curves(model, out.observations, out.diagnosis.rounds.front().null_fit.values, serial(def.diagnose), 5);
   out.dem_points = model.dem_points();
   out.tests_at_strain_limit = model.tests_at_strain_limit();
+  std::tie(out.tests_kept, out.test_seconds) = model.kept_tests();
   out.seeds = def.model.seeds;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -848,6 +864,12 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       const auto d = diagnose_scaled(fit_model, obs, serial(def.diagnose)).first;
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
+      if (truth != "none") try {  // obs hold the sigmas the diagnosis used
+          const auto twin = fitting::noise_free_twin(fit_model, obs, p, truth, serial(def.diagnose));
+          trial.lambda = twin.lambda, trial.power = twin.power, trial.twin_named = twin.named;
+        } catch (const NumericalFailure& e) {
+          if (md.log) md.log(fmt::format("dem-gbm trial {} {}: no noise-free twin: {}", truth, t, e.what()));
+        }
       if (std::find(d.added.begin(), d.added.end(), truth) != d.added.end()) {  // else its parameter was not fitted
         const auto& f = d.final_fit;
         const auto it = std::find(f.names.begin(), f.names.end(), param);
@@ -871,13 +893,16 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects) {
   std::vector<std::string> cols{"none"};
   cols.insert(cols.end(), effects.begin(), effects.end());
-  std::string md = fmt::format("| hidden \\ named | {} | named right | parameter in its 95 % interval |\n|---|", fmt::join(cols, " | "));
-  for (std::size_t c = 0; c < cols.size() + 2; ++c) md += "---:|";
+  std::string md = fmt::format(
+      "| hidden \\ named | {} | named right | parameter in its 95 % interval | expected from the test's power | twin names it |\n|---|",
+      fmt::join(cols, " | "));
+  for (std::size_t c = 0; c < cols.size() + 4; ++c) md += "---:|";
   md += "\n";
   std::size_t failed = 0;
   for (const auto& truth : cols) {
     std::map<std::string, int> named;
-    int n = 0, right = 0, ci = 0;
+    int n = 0, right = 0, ci = 0, twins = 0, twin_right = 0;
+    double expected = 0;
     for (const auto& t : trials) {
       if (t.truth != truth) continue;
       if (t.named == "failed") {
@@ -885,11 +910,15 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
         continue;
       }
       ++n, ++named[t.named], right += t.named_right, ci += t.within_ci;
+      if (!std::isnan(t.power)) ++twins, expected += t.power, twin_right += t.twin_named == truth;
     }
     if (n == 0) continue;
     md += "| " + truth + " |";
     for (const auto& c : cols) md += fmt::format(" {} |", named[c]);
-    md += fmt::format(" {}/{} | {} |\n", right, n, truth == "none" ? std::string("-") : fmt::format("{}/{}", ci, n));
+    const bool none = truth == "none";
+    md += fmt::format(" {}/{} | {} | {} | {} |\n", right, n, none ? std::string("-") : fmt::format("{}/{}", ci, n),
+                      none || !twins ? std::string("-") : fmt::format("{:.1f}/{}", expected, twins),
+                      none || !twins ? std::string("-") : fmt::format("{}/{}", twin_right, twins));
   }
   if (failed) {
     md += fmt::format("\n{} trial(s) not counted, no replicate of their file ran:\n", failed);

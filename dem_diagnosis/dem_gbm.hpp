@@ -57,6 +57,7 @@
 
 #include "calibration/calibration.hpp"
 #include "fitting/discrepancy.hpp"
+#include "fitting/power.hpp"
 #include "fitting/surrogate.hpp"
 #include "rockmass/lab_data.hpp"
 
@@ -160,6 +161,9 @@ public:
   // the largest stress within it (a ductile specimen read as a lab reads one), for the designs and
   // the simulated points alike, so that no seed is dropped for being ductile.
   std::size_t tests_at_strain_limit() const;
+  // Every test kept under out/runs/ (this diagnosis' and any earlier run's in the folder) and
+  // their own wall times summed [s, one thread each]: the cost of the runs behind a resumed diagnosis.
+  std::pair<std::size_t, double> kept_tests() const;
   // Runs one point on other seeds (the measured data of a hidden-effect trial, a confirmation).
   std::map<std::string, double> simulate(std::span<const double> parameters, unsigned first_seed, unsigned n_seeds,
                                          const std::string& label) const;
@@ -228,9 +232,15 @@ struct DemDiagnosis {
   // How the base and the final model break: their tests at the highest simulated confinement (the
   // UCS without a triaxial row) on the model's first seed. Empty when dem_error is set.
   std::vector<CrackRun> crack_runs;
+  // What these rows with this noise can show (fitting/power.hpp): per candidate, noise-free twins
+  // at 5 values of its first parameter from absent to its far bound, the base at the null's fit;
+  // where its test reaches 50 % and 80 % power, and what the workflow names there.
+  std::vector<fitting::PowerCurve> power;
   std::size_t dem_points = 0, tests_at_strain_limit = 0;
+  std::size_t tests_kept = 0;  // DemGbmModel::kept_tests()
+  double test_seconds = 0;
   unsigned seeds = 0;
-  double wall_seconds = 0;
+  double wall_seconds = 0;     // this run's (a resumed one reuses the kept tests)
 };
 
 // Observations from a lab file, the rows the DEM can simulate: tension, ucs and up to
@@ -278,6 +288,12 @@ struct DemTrial {
   unsigned replicates = 0;           // in the trial file: a replicate whose run failed is left out
   std::size_t at_strain_limit = 0;   // its tests read at the strain limit (DemGbmModel::tests_at_strain_limit)
   std::string failure;               // the first failed replicate's error
+  // The trial file's noise-free twin (fitting/power.hpp): the surrogates' prediction at the hidden
+  // point with the trial's sigmas. Its test's noncentrality and power, and the effect it names:
+  // the rate a perfect workflow would reach, and whether a rival mimics the hidden effect. NaN and
+  // empty for "none" and when the twin could not be evaluated.
+  double lambda = std::numeric_limits<double>::quiet_NaN(), power = lambda;
+  std::string twin_named;
 };
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
@@ -287,6 +303,10 @@ struct DemTrial {
 // fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
 // specimen that gave no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
+// Rows: the hidden effect; columns: the first effect named, named right, the parameter in its 95 %
+// interval, and beside them what the rows could show: the sum of the twins' test powers (the
+// count a workflow that names every significant effect right would reach on average) and how
+// many twins named the hidden effect (a rival that mimics it wins on the twin too).
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects);
 
 }  // namespace gbmlab::dem_diagnosis

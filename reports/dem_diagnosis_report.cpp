@@ -28,6 +28,44 @@ const dem_diagnosis::DemEffect* effect(const DemDiagnosis& d, const std::string&
   return nullptr;
 }
 
+nlohmann::json power_json(const std::vector<fitting::PowerCurve>& curves) {
+  nlohmann::json a = nlohmann::json::array();
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (const auto& c : curves) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& p : c.points)
+      points.push_back({{"value", p.value}, {"lambda", p.twin.lambda}, {"power", p.twin.power}, {"named", p.twin.named}});
+    a.push_back({{"effect", c.effect}, {"parameter", c.parameter}, {"unit", c.unit}, {"absent", c.absent}, {"level", c.level},
+                 {"value_at_50_percent", number(c.value_for(0.5))}, {"value_at_80_percent", number(c.value_for(0.8))},
+                 {"twins", points}});
+  }
+  return a;
+}
+
+std::string power_markdown(const DemDiagnosis& r) {
+  if (r.power.empty()) return {};
+  std::string out =
+      "## What these rows can show: each candidate's test on noise-free twins\n\n"
+      "A twin of the measured file: the surrogates' prediction at the null fit's base with one effect at a value, in place of "
+      "every measured value, each row keeping its sigma above. On it the null misses by the test's noncentrality lambda, "
+      "which gives the power of that candidate's test (at alpha / candidates); the diagnosis of the twin names what a "
+      "typical file with that effect would get (a rival that mimics it wins there too). Values in fit coordinates, as in "
+      "the rounds above.\n\n"
+      "| effect | parameter (absent) | 50 % power at | 80 % power at | twins: value, lambda, power, named |\n|---|---|---:|---:|---|\n";
+  for (const auto& c : r.power) {
+    std::vector<std::string> cells;
+    for (const auto& p : c.points)
+      cells.push_back(fmt::format("{}: {}, {:.2f}, {}", g4(p.value), g4(p.twin.lambda), p.twin.power, p.twin.named));
+    const auto at = [&](double power) {
+      const double v = c.value_for(power);
+      return std::isfinite(v) ? g4(v) : fmt::format("beyond {}", g4(c.points.empty() ? c.absent : c.points.back().value));
+    };
+    out += fmt::format("| {} | {} {}({}) | {} | {} | {} |\n", c.effect, c.parameter, c.unit.empty() ? "" : "[" + c.unit + "] ", g4(c.absent),
+                       at(0.5), at(0.8), fmt::join(cells, "; "));
+  }
+  return out + "\n";
+}
+
 // The crack counts in the order of the pictures' legend.
 const std::vector<std::pair<std::string, std::string>> kCrackKinds{{"inter_tensile", "inter-grain tensile"},
                                                                    {"inter_shear", "inter-grain shear"},
@@ -112,6 +150,7 @@ nlohmann::json to_json(const DemDiagnosis& r) {
            }()},
           {"rounds", rounds},
           {"ranking", rounds.empty() ? json::array() : rounds.front()["ranking"]},
+          {"power", power_json(r.power)},
           {"points", points},
           {"rows_not_simulated", r.not_simulated},
           {"noise",
@@ -124,6 +163,8 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"dem_points", r.dem_points},
           {"tests_at_strain_limit", r.tests_at_strain_limit},
           {"wall_time_s", r.wall_seconds},
+          {"tests_kept", r.tests_kept},
+          {"test_time_s", r.test_seconds},
           {"verdict", d.verdict}};
 }
 
@@ -143,12 +184,13 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
   for (const auto& name : d.added)
     if (const auto* e = effect(r, name)) out += fmt::format("- {}: {}.\n", name, e->mechanism);
   if (!d.added.empty()) out += "\n";
-  out += fmt::format("{} DEM points ({} seeds each, {:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
+  out += fmt::format("{} DEM points ({} seeds each; the {} tests kept under runs/ took {:.0f} s on one thread each, this run "
+                     "{:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
                      "of variation {}, from {} packings of the material as given, its square times nu / (nu - 2) for the estimate's "
                      "nu degrees of freedom) of the measured specimen and of the model's mean over its seeds, relative to the row's "
                      "value under the null fit, the surrogates' leave-one-out error and a row's sigma1_sd_MPa; the model's seeds are one draw behind every row, "
                      "correlated between tests as one packing's are (the chi-square is the generalised one).\n\n",
-                     r.dem_points, r.seeds, r.wall_seconds, [&] {
+                     r.dem_points, r.seeds, r.tests_kept, r.test_seconds, r.wall_seconds, [&] {
                        std::string s;
                        for (const auto& [g, cv] : r.seed_cv) s += fmt::format("{}{} {:.1f} %", s.empty() ? "" : ", ", g, 100 * cv);
                        return s;
@@ -200,6 +242,7 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     }
     out += "\n";
   }
+  out += power_markdown(r);
   if (r.crack_runs.size() == 2) {
     const auto &base = r.crack_runs[0], &final = r.crack_runs[1];
     out += fmt::format("## How the base and the final model break ({}, seed {})\n\n"

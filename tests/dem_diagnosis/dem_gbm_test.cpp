@@ -191,9 +191,11 @@ TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran and lists th
   trials[1].truth = "none", trials[1].named = "failed", trials[1].seed = 1004, trials[1].failure = "no peak before the strain limit";
   trials[2].truth = "boundary_damage", trials[2].named = "boundary_damage", trials[2].named_right = true, trials[2].within_ci = true;
   trials[3].truth = "boundary_damage", trials[3].named = "none";
+  trials[2].power = 0.9, trials[2].twin_named = "boundary_damage";
+  trials[3].power = 0.45, trials[3].twin_named = "none";
   const auto md = dem_confusion_markdown(trials, {"boundary_damage"});
-  CHECK(md.find("| none | 1 | 0 | 1/1 | - |") != std::string::npos);
-  CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 | 1/2 |") != std::string::npos);
+  CHECK(md.find("| none | 1 | 0 | 1/1 | - | - | - |") != std::string::npos);
+  CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 | 1/2 | 1.4/2 | 1/2 |") != std::string::npos);
   CHECK(md.find("1 trial(s) not counted") != std::string::npos);
   CHECK(md.find("- none from seed 1004: no peak before the strain limit") != std::string::npos);
 }
@@ -227,6 +229,15 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(damage.estimate > 0.2);
   CHECK(damage.within_ci);
   MESSAGE("damage ", damage.value, " estimated ", damage.estimate, " +- ", damage.std_err, "; friction named ", of("boundary_friction").named);
+  // Its noise-free twin: the test's power at the hidden value, and the twin names the damage too.
+  CHECK(damage.lambda > 0);
+  CHECK(damage.power > 0.05 / 2);
+  CHECK(damage.power <= 1);
+  CHECK(damage.twin_named == "boundary_damage");
+  CHECK(std::isnan(of("none").power));
+  CHECK(of("none").twin_named.empty());
+  MESSAGE("damage twin: lambda ", damage.lambda, ", power ", damage.power, "; friction twin: lambda ", of("boundary_friction").lambda,
+          ", power ", of("boundary_friction").power, ", named ", of("boundary_friction").twin_named);
   // One round only: no model with both effects was built.
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "boundary_friction+boundary_damage"));
   CHECK(std::filesystem::exists(t.model.out / "runs" / "null" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
@@ -334,6 +345,19 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(inter_final < inter_base);
   MESSAGE("inter-grain cracks at sigma3 = 10 MPa: base ", inter_base, ", damaged ", inter_final);
 
+  // What the rows can show: per candidate, twins from absent to the far bound; the damage's test
+  // gains power with its value, and a clear damage is named on its twin.
+  REQUIRE(d.power.size() == 2);  // the candidates, in catalogue order
+  CHECK(d.power[0].effect == "boundary_friction");
+  const auto& damage_power = d.power[1];
+  CHECK(damage_power.effect == "boundary_damage");
+  CHECK(damage_power.level == approx(0.025));
+  REQUIRE(damage_power.points.size() == 5);
+  for (std::size_t k = 1; k < 5; ++k) CHECK(damage_power.points[k].value > damage_power.points[k - 1].value);
+  CHECK(damage_power.points.back().twin.power > damage_power.points.front().twin.power);
+  CHECK(damage_power.points.back().twin.named == "boundary_damage");
+  for (const auto& p : damage_power.points) MESSAGE("damage twin ", p.value, ": lambda ", p.twin.lambda, ", power ", p.twin.power, ", named ", p.twin.named);
+
   // The report: the crack table and both pictures beside the diagnosis.
   const auto report = t.model.out / "report";
   std::filesystem::remove_all(report);
@@ -346,6 +370,12 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(text.find("## How the base and the final model break (sigma3 = 10 MPa, seed 1)") != std::string::npos);
   CHECK(text.find(fmt::format("| total | {} | {} |", base_cracks.cracks.at("total"), final_cracks.cracks.at("total"))) != std::string::npos);
   CHECK(read_file(report / "cracks_final.dat") == final_cracks.cracks_dat);
+  CHECK(text.find("## What these rows can show: each candidate's test on noise-free twins") != std::string::npos);
+  // The cost of the tests behind it, kept or new: every summary under runs/ (the trials' too).
+  CHECK(d.tests_kept > 5 * 3 * 4);
+  CHECK(d.test_seconds > 0);
+  CHECK(text.find(fmt::format("the {} tests kept under runs/", d.tests_kept)) != std::string::npos);
+  CHECK(text.find("| boundary_damage | damage_fraction [-] (0) |") != std::string::npos);
   for (const auto& name : reports::dem_diagnosis_report_files(plot))
     if (name != "diagnosis.png") CHECK_MESSAGE(std::filesystem::exists(report / name), name);
   MESSAGE("run by the DEM: chi-square ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
