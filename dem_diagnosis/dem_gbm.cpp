@@ -591,9 +591,12 @@ std::map<std::string, std::vector<double>> correlation_factors(const std::map<st
   return out;
 }
 
-void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations, std::span<const double> expected) {
+void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations, std::span<const double> expected,
+               NoiseDesign design) {
   if (!expected.empty() && expected.size() != observations.size())
     throw std::logic_error("set_noise: one expected value per observation");
+  if (design.specimens_per_row < 1) throw std::logic_error("set_noise: at least one specimen per row");
+  const unsigned seeds = design.model_seeds ? design.model_seeds : model.def().seeds;
   const auto cv = model.seed_cv();
   const auto loo = model.surrogate_error();
   const auto factors = correlation_factors(model.seed_correlation());
@@ -611,7 +614,8 @@ void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& obse
     const double c = (cv.count(o.group) ? cv.at(o.group) : 0) * inflation;
     const double y = std::abs(expected.empty() ? o.value : expected[i]);
     const auto name = response_name(o);
-    const double specimen = c * y, packings = specimen / std::sqrt(static_cast<double>(model.def().seeds));
+    const double specimen = c * y / std::sqrt(static_cast<double>(design.specimens_per_row)),
+                 packings = c * y / std::sqrt(static_cast<double>(seeds));
     const double var = specimen * specimen + packings * packings + std::pow(loo.at(name), 2) + lab * lab;
     o.sigma = std::max(std::sqrt(var), 1e-3 * y + 1e-6);
     o.sigma_given = true;
@@ -761,7 +765,14 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
     out.dem_error = e.what();
   }
-  out.power = fitting::power_curves(model, out.observations, out.diagnosis.rounds.front().null_fit.values, serial(def.diagnose), 5);
+  // Power as run, and with 4 and 16 times the model's seeds and specimens per row.
+  const auto& null_values = out.diagnosis.rounds.front().null_fit.values;
+  const unsigned n = def.model.seeds;
+  for (const NoiseDesign nd : {NoiseDesign{n, 1}, NoiseDesign{4 * n, 1}, NoiseDesign{n, 4}, NoiseDesign{4 * n, 4}, NoiseDesign{16 * n, 16}}) {
+    auto rows = dem_observations(measured, def.max_confinements);
+    set_noise(model, rows, out.noise_scale_MPa, nd);
+    out.power.push_back({nd, fitting::power_curves(model, rows, null_values, serial(def.diagnose), 5)});
+  }
   out.dem_points = model.dem_points();
   out.tests_at_strain_limit = model.tests_at_strain_limit();
   std::tie(out.tests_kept, out.test_seconds) = model.kept_tests();

@@ -195,6 +195,13 @@ private:
   mutable std::map<std::vector<std::size_t>, std::unique_ptr<Subspace>> subspaces_;
 };
 
+// A noise other than the run's, for power: the model's mean over model_seeds packings (0: its
+// own seeds) and each row a mean of specimens_per_row measured specimens (their scatter / sqrt).
+struct NoiseDesign {
+  unsigned model_seeds = 0;
+  unsigned specimens_per_row = 1;
+};
+
 struct DemDiagnoseDef {
   DemModelDef model;
   fitting::DiagnoseDef diagnose{.max_rounds = 1};  // 1 here: every further round runs new designs
@@ -234,8 +241,14 @@ struct DemDiagnosis {
   std::vector<CrackRun> crack_runs;
   // What these rows with this noise can show (fitting/power.hpp): per candidate, noise-free twins
   // at 5 values of its first parameter from absent to its far bound, the base at the null's fit;
-  // where its test reaches 50 % and 80 % power, and what the workflow names there.
-  std::vector<fitting::PowerCurve> power;
+  // where its test reaches 50 % and 80 % power, and what the workflow names there. The first
+  // design is the noise as run; the others what more model seeds and specimens per row would buy
+  // (the same surrogates: their error stays).
+  struct PowerDesign {
+    NoiseDesign noise;
+    std::vector<fitting::PowerCurve> curves;
+  };
+  std::vector<PowerDesign> power;
   std::size_t dem_points = 0, tests_at_strain_limit = 0;
   std::size_t tests_kept = 0;  // DemGbmModel::kept_tests()
   double test_seconds = 0;
@@ -258,7 +271,7 @@ std::map<std::string, std::vector<double>> correlation_factors(const std::map<st
 // (`expected`, one per row: the null fit's prediction) or, without it, its measured value; needs
 // build(). It reads a row's own sigma as sigma1_sd_MPa, so it runs on rows as measured.
 void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& observations,
-               std::span<const double> expected = {});
+               std::span<const double> expected = {}, NoiseDesign design = {});
 
 DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef def);
 

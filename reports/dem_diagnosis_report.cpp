@@ -28,40 +28,64 @@ const dem_diagnosis::DemEffect* effect(const DemDiagnosis& d, const std::string&
   return nullptr;
 }
 
-nlohmann::json power_json(const std::vector<fitting::PowerCurve>& curves) {
+std::string value_at(const fitting::PowerCurve& c, double power) {
+  const double v = c.value_for(power);
+  return std::isfinite(v) ? g4(v) : fmt::format("beyond {}", g4(c.points.empty() ? c.absent : c.points.back().value));
+}
+
+nlohmann::json power_json(const std::vector<DemDiagnosis::PowerDesign>& designs) {
   nlohmann::json a = nlohmann::json::array();
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  for (const auto& c : curves) {
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& p : c.points)
-      points.push_back({{"value", p.value}, {"lambda", p.twin.lambda}, {"power", p.twin.power}, {"named", p.twin.named}});
-    a.push_back({{"effect", c.effect}, {"parameter", c.parameter}, {"unit", c.unit}, {"absent", c.absent}, {"level", c.level},
-                 {"value_at_50_percent", number(c.value_for(0.5))}, {"value_at_80_percent", number(c.value_for(0.8))},
-                 {"twins", points}});
+  for (const auto& d : designs) {
+    nlohmann::json curves = nlohmann::json::array();
+    for (const auto& c : d.curves) {
+      nlohmann::json points = nlohmann::json::array();
+      for (const auto& p : c.points)
+        points.push_back({{"value", p.value}, {"lambda", p.twin.lambda}, {"threshold", p.twin.threshold}, {"power", p.twin.power},
+                          {"named", p.twin.named}});
+      curves.push_back({{"effect", c.effect}, {"parameter", c.parameter}, {"unit", c.unit}, {"absent", c.absent}, {"level", c.level},
+                        {"value_at_50_percent", number(c.value_for(0.5))}, {"value_at_80_percent", number(c.value_for(0.8))},
+                        {"twins", points}});
+    }
+    a.push_back({{"model_seeds", d.noise.model_seeds}, {"specimens_per_row", d.noise.specimens_per_row}, {"curves", curves}});
   }
   return a;
 }
 
 std::string power_markdown(const DemDiagnosis& r) {
   if (r.power.empty()) return {};
-  std::string out =
+  const auto& as_run = r.power.front();
+  std::string out = fmt::format(
       "## What these rows can show: each candidate's test on noise-free twins\n\n"
       "A twin of the measured file: the surrogates' prediction at the null fit's base with one effect at a value, in place of "
-      "every measured value, each row keeping its sigma above. On it the null misses by the test's noncentrality lambda, "
-      "which gives the power of that candidate's test (at alpha / candidates); the diagnosis of the twin names what a "
-      "typical file with that effect would get (a rival that mimics it wins there too). Values in fit coordinates, as in "
-      "the rounds above.\n\n"
-      "| effect | parameter (absent) | 50 % power at | 80 % power at | twins: value, lambda, power, named |\n|---|---|---:|---:|---|\n";
-  for (const auto& c : r.power) {
+      "every measured value, each row keeping its sigma above. On it the null misses by lambda, the noncentrality of the "
+      "candidate's test; the power is the chance that a file like it clears the bar to be named (the test's critical value "
+      "at alpha / candidates, or the AICc rule's penalty when higher), and the twin's own diagnosis names what a typical "
+      "such file gets (a rival that mimics the effect wins there too). Values in fit coordinates, as in the rounds "
+      "above.\n\nAs run ({} model seeds, one measured specimen per row):\n\n"
+      "| effect | parameter (absent) | 50 % power at | 80 % power at | twins: value, lambda, power, named |\n|---|---|---:|---:|---|\n",
+      as_run.noise.model_seeds);
+  for (const auto& c : as_run.curves) {
     std::vector<std::string> cells;
     for (const auto& p : c.points)
       cells.push_back(fmt::format("{}: {}, {:.2f}, {}", g4(p.value), g4(p.twin.lambda), p.twin.power, p.twin.named));
-    const auto at = [&](double power) {
-      const double v = c.value_for(power);
-      return std::isfinite(v) ? g4(v) : fmt::format("beyond {}", g4(c.points.empty() ? c.absent : c.points.back().value));
-    };
-    out += fmt::format("| {} | {} {}({}) | {} | {} | {} |\n", c.effect, c.parameter, c.unit.empty() ? "" : "[" + c.unit + "] ", g4(c.absent),
-                       at(0.5), at(0.8), fmt::join(cells, "; "));
+    out += fmt::format("| {} | {} {}({}) | {} | {} | {} |\n", c.effect, c.parameter, c.unit.empty() ? "" : "[" + c.unit + "] ",
+                       g4(c.absent), value_at(c, 0.5), value_at(c, 0.8), fmt::join(cells, "; "));
+  }
+  if (r.power.size() > 1) {
+    out += "\nThe value at 80 % power with more model seeds and more measured specimens per row (each row their mean), the "
+           "same surrogates (their error stays):\n\n| effect |";
+    std::string rule = "|---|";
+    for (const auto& d : r.power) {
+      out += fmt::format(" {} seeds, {} per row |", d.noise.model_seeds, d.noise.specimens_per_row);
+      rule += "---:|";
+    }
+    out += "\n" + rule + "\n";
+    for (std::size_t k = 0; k < as_run.curves.size(); ++k) {
+      out += "| " + as_run.curves[k].effect + " |";
+      for (const auto& d : r.power) out += " " + value_at(d.curves[k], 0.8) + " |";
+      out += "\n";
+    }
   }
   return out + "\n";
 }

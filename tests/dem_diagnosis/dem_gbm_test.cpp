@@ -347,9 +347,17 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
 
   // What the rows can show: per candidate, twins from absent to the far bound; the damage's test
   // gains power with its value, and a clear damage is named on its twin.
-  REQUIRE(d.power.size() == 2);  // the candidates, in catalogue order
-  CHECK(d.power[0].effect == "boundary_friction");
-  const auto& damage_power = d.power[1];
+  // As run first: its rows' noise is the diagnosis', to the bit. Then more seeds and specimens.
+  REQUIRE(d.power.size() == 5);
+  CHECK(d.power[0].noise.model_seeds == 2);
+  CHECK(d.power[0].noise.specimens_per_row == 1);
+  auto as_run = dem_observations(lab, 4);
+  set_noise(model, as_run, d.noise_scale_MPa, d.power[0].noise);
+  for (std::size_t i = 0; i < as_run.size(); ++i) CHECK(as_run[i].sigma == d.observations[i].sigma);
+  const auto& as_run_curves = d.power[0].curves;
+  REQUIRE(as_run_curves.size() == 2);  // the candidates, in catalogue order
+  CHECK(as_run_curves[0].effect == "boundary_friction");
+  const auto& damage_power = as_run_curves[1];
   CHECK(damage_power.effect == "boundary_damage");
   CHECK(damage_power.level == approx(0.025));
   REQUIRE(damage_power.points.size() == 5);
@@ -357,6 +365,11 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(damage_power.points.back().twin.power > damage_power.points.front().twin.power);
   CHECK(damage_power.points.back().twin.named == "boundary_damage");
   for (const auto& p : damage_power.points) MESSAGE("damage twin ", p.value, ": lambda ", p.twin.lambda, ", power ", p.twin.power, ", named ", p.twin.named);
+  // Less noise, more power at every value: 16 times the seeds and 16 specimens per row.
+  const auto& quiet = d.power.back();
+  CHECK(quiet.noise.model_seeds == 32);
+  CHECK(quiet.noise.specimens_per_row == 16);
+  for (std::size_t k = 0; k < 5; ++k) CHECK(quiet.curves[1].points[k].twin.lambda > damage_power.points[k].twin.lambda);
 
   // The report: the crack table and both pictures beside the diagnosis.
   const auto report = t.model.out / "report";
