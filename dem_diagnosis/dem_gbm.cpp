@@ -765,10 +765,8 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
     out.dem_error = e.what();
   }
-  // Power as run, and with 4 and 16 times the model's seeds and specimens per row.
   const auto& null_values = out.diagnosis.rounds.front().null_fit.values;
-  const unsigned n = def.model.seeds;
-  for (const NoiseDesign nd : {NoiseDesign{n, 1}, NoiseDesign{4 * n, 1}, NoiseDesign{n, 4}, NoiseDesign{4 * n, 4}, NoiseDesign{16 * n, 16}}) {
+  for (const auto nd : power_designs(def.model.seeds)) {
     auto rows = dem_observations(measured, def.max_confinements);
     set_noise(model, rows, out.noise_scale_MPa, nd);
     out.power.push_back({nd, fitting::power_curves(model, rows, null_values, serial(def.diagnose), 5)});
@@ -782,6 +780,10 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
 }
 
 // ---------------------------------------------------------------- trials
+
+std::vector<NoiseDesign> power_designs(unsigned seeds) {
+  return {{seeds, 1}, {4 * seeds, 1}, {seeds, 4}, {4 * seeds, 4}, {16 * seeds, 16}};
+}
 
 unsigned scatter_first_seed(const DemModelDef& def) { return 100001 + (def.first_seed - 1) * def.scatter_seeds; }
 
@@ -872,12 +874,19 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       }
       const DemGbmModel& fit_model = *models[(t - 1) % models.size()];
       trial.model_first_seed = fit_model.def().first_seed;
-      const auto d = diagnose_scaled(fit_model, obs, serial(def.diagnose)).first;
+      const auto as_measured = obs;
+      const auto [d, noise_scale] = diagnose_scaled(fit_model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
       if (truth != "none") try {  // obs hold the sigmas the diagnosis used
           const auto twin = fitting::noise_free_twin(fit_model, obs, p, truth, serial(def.diagnose));
           trial.lambda = twin.lambda, trial.power = twin.power, trial.twin_named = twin.named;
+          trial.lambda_unfitted = twin.lambda_unfitted, trial.twin_fitted = twin.fitted_delta_chi2;
+          for (const auto nd : power_designs(md.seeds)) {
+            auto rows = as_measured;
+            set_noise(fit_model, rows, noise_scale, nd);
+            trial.power_by_design.emplace_back(nd, fitting::noise_free_twin(fit_model, rows, p, truth, serial(def.diagnose)).power);
+          }
         } catch (const NumericalFailure& e) {
           if (md.log) md.log(fmt::format("dem-gbm trial {} {}: no noise-free twin: {}", truth, t, e.what()));
         }
@@ -930,6 +939,31 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
     md += fmt::format(" {}/{} | {} | {} | {} |\n", right, n, none ? std::string("-") : fmt::format("{}/{}", ci, n),
                       none || !twins ? std::string("-") : fmt::format("{:.1f}/{}", expected, twins),
                       none || !twins ? std::string("-") : fmt::format("{}/{}", twin_right, twins));
+  }
+  // Expected named right (the twins' summed power) at every design, where the trials have them.
+  std::vector<NoiseDesign> designs;
+  for (const auto& t : trials)
+    if (designs.empty())
+      for (const auto& [nd, power] : t.power_by_design) designs.push_back(nd);
+  if (!designs.empty()) {
+    md += "\nExpected named right (the twins' summed power) with more model seeds and specimens per row (each row the "
+          "mean of that many of the file's specimens), the same surrogates:\n\n| hidden |";
+    std::string rule = "|---|";
+    for (const auto& nd : designs) md += fmt::format(" {} seeds, x{} |", nd.model_seeds, nd.specimens_per_row), rule += "---:|";
+    md += "\n" + rule + "\n";
+    for (const auto& truth : effects) {
+      std::vector<double> sum(designs.size(), 0);
+      int n = 0;
+      for (const auto& t : trials)
+        if (t.truth == truth && t.power_by_design.size() == designs.size()) {
+          ++n;
+          for (std::size_t k = 0; k < designs.size(); ++k) sum[k] += t.power_by_design[k].second;
+        }
+      if (n == 0) continue;
+      md += "| " + truth + " |";
+      for (double v : sum) md += fmt::format(" {:.1f}/{} |", v, n);
+      md += "\n";
+    }
   }
   if (failed) {
     md += fmt::format("\n{} trial(s) not counted, no replicate of their file ran:\n", failed);

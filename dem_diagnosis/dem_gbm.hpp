@@ -202,6 +202,10 @@ struct NoiseDesign {
   unsigned specimens_per_row = 1;
 };
 
+// The designs a report weighs: as run (seeds, 1), then 4 times the seeds, 4 specimens per row,
+// both, and 16 times both.
+std::vector<NoiseDesign> power_designs(unsigned seeds);
+
 struct DemDiagnoseDef {
   DemModelDef model;
   fitting::DiagnoseDef diagnose{.max_rounds = 1};  // 1 here: every further round runs new designs
@@ -306,7 +310,11 @@ struct DemTrial {
   // the rate a perfect workflow would reach, and whether a rival mimics the hidden effect. NaN and
   // empty for "none" and when the twin could not be evaluated.
   double lambda = std::numeric_limits<double>::quiet_NaN(), power = lambda;
+  double lambda_unfitted = lambda;   // its size before the base refits (fitting::TwinOutcome)
+  double twin_fitted = lambda;       // the hidden effect's delta chi-square as fitted on the twin (<= lambda)
   std::string twin_named;
+  // The twin's power at each of power_designs(the model's seeds); the first is `power`.
+  std::vector<std::pair<NoiseDesign, double>> power_by_design;
 };
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
@@ -319,7 +327,8 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
 // Rows: the hidden effect; columns: the first effect named, named right, the parameter in its 95 %
 // interval, and beside them what the rows could show: the sum of the twins' test powers (the
 // count a workflow that names every significant effect right would reach on average) and how
-// many twins named the hidden effect (a rival that mimics it wins on the twin too).
+// many twins named the hidden effect (a rival that mimics it wins on the twin too). Then the
+// expected count at every power design: what more seeds and specimens per row would buy.
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects);
 
 }  // namespace gbmlab::dem_diagnosis

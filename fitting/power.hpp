@@ -27,7 +27,16 @@ double test_power(double lambda, std::size_t extra, double dof, bool estimated, 
 
 struct TwinOutcome {
   std::string named = "none";  // the first effect the twin's diagnosis adds
-  double lambda = 0;           // the true effect's delta chi-square on the twin (its test's noncentrality)
+  // The null's chi-square on the twin (the candidate at the truth meets it exactly): the
+  // noncentrality of the candidate's test, what the data can show.
+  double lambda = 0;
+  // The candidate's delta chi-square as the workflow fitted it on the twin: lambda when its fit
+  // finds the truth, less when it stops short (a surrogate's ripples, a start far from it).
+  double fitted_delta_chi2 = 0;
+  // The twin's chi-square against the truth with every effect switched off and the base not
+  // refitted: the effect's whole size. 1 - lambda / lambda_unfitted is the share of it that the
+  // refitted base parameters mimic (an effect they can reproduce cannot be told from them).
+  double lambda_unfitted = 0;
   // The delta chi-square the effect must beat to be named: the larger of its test's critical value
   // (alpha / candidates) and of the AICc rule's (its penalty for the extra parameters on these rows).
   double threshold = 0;
@@ -36,9 +45,12 @@ struct TwinOutcome {
 };
 
 // The twin of `observations` (their sigmas given, as the diagnosis used them; shared errors kept)
-// at the parameter vector `truth`, and its first round's test of `effect`. InputError when a row's
-// sigma is not given (an error model estimated on noise-free residuals would be zero) or the
-// effect is not a candidate; NumericalFailure when the model cannot be evaluated at `truth`.
+// at the parameter vector `truth`, and its first round's test of `effect`. Its diagnosis starts
+// the base where the null fits the twin best from the given values and 5 points across the free
+// base parameters' bounds: a fit from the given values alone can stop where a surrogate is flat
+// and so overstate lambda up to lambda_unfitted. InputError when a row's sigma is not given (an
+// error model estimated on noise-free residuals would be zero) or the effect is not a candidate;
+// NumericalFailure when the model cannot be evaluated at `truth`.
 TwinOutcome noise_free_twin(const DiscrepancyModel& model, std::span<const Observation> observations,
                             std::span<const double> truth, const std::string& effect, const DiagnoseDef& def = {});
 

@@ -41,8 +41,9 @@ nlohmann::json power_json(const std::vector<DemDiagnosis::PowerDesign>& designs)
     for (const auto& c : d.curves) {
       nlohmann::json points = nlohmann::json::array();
       for (const auto& p : c.points)
-        points.push_back({{"value", p.value}, {"lambda", p.twin.lambda}, {"threshold", p.twin.threshold}, {"power", p.twin.power},
-                          {"named", p.twin.named}});
+        points.push_back({{"value", p.value}, {"lambda", p.twin.lambda}, {"lambda_unfitted", p.twin.lambda_unfitted},
+                          {"fitted_delta_chi2", p.twin.fitted_delta_chi2},
+                          {"threshold", p.twin.threshold}, {"power", p.twin.power}, {"named", p.twin.named}});
       curves.push_back({{"effect", c.effect}, {"parameter", c.parameter}, {"unit", c.unit}, {"absent", c.absent}, {"level", c.level},
                         {"value_at_50_percent", number(c.value_for(0.5))}, {"value_at_80_percent", number(c.value_for(0.8))},
                         {"twins", points}});
@@ -61,14 +62,17 @@ std::string power_markdown(const DemDiagnosis& r) {
       "every measured value, each row keeping its sigma above. On it the null misses by lambda, the noncentrality of the "
       "candidate's test; the power is the chance that a file like it clears the bar to be named (the test's critical value "
       "at alpha / candidates, or the AICc rule's penalty when higher), and the twin's own diagnosis names what a typical "
-      "such file gets (a rival that mimics the effect wins there too). Values in fit coordinates, as in the rounds "
-      "above.\n\nAs run ({} model seeds, one measured specimen per row):\n\n"
-      "| effect | parameter (absent) | 50 % power at | 80 % power at | twins: value, lambda, power, named |\n|---|---|---:|---:|---|\n",
+      "such file gets (a rival that mimics the effect wins there too). lambda0: the same twin against the base with the "
+      "effect off and not refitted, the effect's whole size; what lambda lacks of it the refitted base parameters mimic. "
+      "Values in fit coordinates, as in the rounds above.\n\nAs run ({} model seeds, one measured specimen per row):\n\n"
+      "| effect | parameter (absent) | 50 % power at | 80 % power at | twins: value, lambda (lambda0), power, named |\n"
+      "|---|---|---:|---:|---|\n",
       as_run.noise.model_seeds);
   for (const auto& c : as_run.curves) {
     std::vector<std::string> cells;
     for (const auto& p : c.points)
-      cells.push_back(fmt::format("{}: {}, {:.2f}, {}", g4(p.value), g4(p.twin.lambda), p.twin.power, p.twin.named));
+      cells.push_back(fmt::format("{}: {} ({}), {:.2f}, {}", g4(p.value), g4(p.twin.lambda), g4(p.twin.lambda_unfitted), p.twin.power,
+                                  p.twin.named));
     out += fmt::format("| {} | {} {}({}) | {} | {} | {} |\n", c.effect, c.parameter, c.unit.empty() ? "" : "[" + c.unit + "] ",
                        g4(c.absent), value_at(c, 0.5), value_at(c, 0.8), fmt::join(cells, "; "));
   }

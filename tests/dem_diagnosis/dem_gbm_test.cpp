@@ -234,6 +234,14 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(damage.power > 0.05 / 2);
   CHECK(damage.power <= 1);
   CHECK(damage.twin_named == "boundary_damage");
+  // And at more seeds and specimens per row: as run first (the same power, to the bit), then more.
+  REQUIRE(damage.power_by_design.size() == 5);
+  CHECK(damage.power_by_design.front().first.model_seeds == 2);
+  CHECK(damage.power_by_design.front().second == damage.power);
+  CHECK(damage.power_by_design.back().first.specimens_per_row == 16);
+  CHECK(damage.power_by_design.back().second >= damage.power);
+  CHECK(dem_confusion_markdown(trials, {"boundary_friction", "boundary_damage"}).find("| hidden | 2 seeds, x1 | 8 seeds, x1 |") !=
+        std::string::npos);
   CHECK(std::isnan(of("none").power));
   CHECK(of("none").twin_named.empty());
   MESSAGE("damage twin: lambda ", damage.lambda, ", power ", damage.power, "; friction twin: lambda ", of("boundary_friction").lambda,

@@ -71,6 +71,14 @@ double bend_lambda(double c, int n_rows = 21) {
 
 std::vector<double> truth(double c) { return {1, 2, c, 0}; }
 
+// The rows with the model's prediction at p in place of their values.
+std::vector<Observation> twin_rows_of(const DiscrepancyModel& model, std::vector<Observation> obs, std::vector<double> p) {
+  std::vector<double> y(obs.size());
+  REQUIRE(model.predict(obs, p, y));
+  for (std::size_t i = 0; i < obs.size(); ++i) obs[i].value = y[i];
+  return obs;
+}
+
 }  // namespace
 
 TEST_CASE("power: a candidate's test in closed form") {
@@ -104,7 +112,13 @@ TEST_CASE("power: the noise-free twin's noncentrality is the closed form, and it
   const double c = 0.008;
   const auto twin = noise_free_twin(toy, obs, truth(c), "bend");
   CHECK(twin.lambda == approx(bend_lambda(c)).epsilon(1e-4));
+  // Before the base refits, the whole bend: sum (c x^2 / sigma)^2; the line takes up the rest.
+  double whole = 0;
+  for (const auto& o : obs) whole += std::pow(c * o.x * o.x / kSigma, 2);
+  CHECK(twin.lambda_unfitted == approx(whole).epsilon(1e-9));
+  CHECK(twin.lambda < 0.2 * twin.lambda_unfitted);
   CHECK(twin.extra == 1);
+  CHECK(twin.fitted_delta_chi2 == approx(twin.lambda).epsilon(1e-4));  // the bend's fit finds the truth
   CHECK(twin.power == approx(test_power(bend_lambda(c), 1, 0, false, 0.05 / 2)).epsilon(1e-3));
   CHECK(twin.power > 0.3);  // a size where the rate below means something
   CHECK(twin.power < 0.9);
@@ -169,6 +183,35 @@ TEST_CASE("power: curves grow with the effect, as its square for an effect linea
   REQUIRE(std::isfinite(v80));
   CHECK(noise_free_twin(toy, rows(0, nullptr), truth(v80), "bend", only_bend).power == approx(0.8).epsilon(0.01));
   CHECK(std::isnan(fine.value_for(0.99999999)));
+}
+
+// y = 1 + 2 x + max(a, 0): flat in a below 0, where it starts (a = -1), with the bend as the effect.
+class FlatStart : public DiscrepancyModel {
+public:
+  std::string name() const override { return "flat start"; }
+  std::vector<Parameter> base_parameters() const override { return {{"a", -1.0, -2.0, 2.0}}; }
+  std::vector<Effect> effects() const override { return {{"bend", "curvature", {{"c", 0.0, -0.5, 0.5, {0.05, -0.05}}}}}; }
+  bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
+    for (std::size_t k = 0; k < obs.size(); ++k) out[k] = 1 + 2 * obs[k].x + std::max(p[0], 0.0) + p[1] * obs[k].x * obs[k].x;
+    return true;
+  }
+};
+
+TEST_CASE("power: the twin's null is fitted from several starts, not only where a flat base begins") {
+  const FlatStart model;
+  const auto obs = rows(0, nullptr);
+  const double c = 0.005;
+  const auto twin = noise_free_twin(model, obs, std::vector<double>{-1.0, c}, "bend");
+  // From a = -1 the fit cannot move; from inside (0, 2) it takes up the bend's mean.
+  double mean = 0, whole = 0, about_mean = 0;
+  for (const auto& o : obs) mean += c * o.x * o.x / static_cast<double>(obs.size());
+  for (const auto& o : obs)
+    whole += std::pow(c * o.x * o.x / kSigma, 2), about_mean += std::pow((c * o.x * o.x - mean) / kSigma, 2);
+  REQUIRE(mean < 2);
+  CHECK(twin.lambda_unfitted == approx(whole).epsilon(1e-9));
+  CHECK(twin.lambda == approx(about_mean).epsilon(1e-4));
+  CHECK(twin.lambda < 0.5 * twin.lambda_unfitted);
+  CHECK(fit_null(model, twin_rows_of(model, obs, {-1.0, c})).rss == approx(whole).epsilon(1e-9));  // stuck from a = -1
 }
 
 TEST_CASE("power: a twin needs every row's sigma and a candidate effect") {
