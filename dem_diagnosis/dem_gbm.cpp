@@ -766,10 +766,15 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
     out.dem_error = e.what();
   }
   const auto& null_values = out.diagnosis.rounds.front().null_fit.values;
-  for (const auto nd : power_designs(def.model.seeds)) {
-    auto rows = dem_observations(measured, def.max_confinements);
-    set_noise(model, rows, out.noise_scale_MPa, nd);
-    out.power.push_back({nd, fitting::power_curves(model, rows, null_values, serial(def.diagnose), 5)});
+  try {  // an add-on: the diagnosis stands without it
+    for (const auto nd : power_designs(def.model.seeds)) {
+      auto rows = dem_observations(measured, def.max_confinements);
+      set_noise(model, rows, out.noise_scale_MPa, nd);
+      out.power.push_back({nd, fitting::power_curves(model, rows, null_values, serial(def.diagnose), 5)});
+    }
+  } catch (const NumericalFailure& e) {
+    out.power.clear();
+    if (def.model.log) def.model.log(fmt::format("dem-gbm: no power curves: {}", e.what()));
   }
   out.dem_points = model.dem_points();
   out.tests_at_strain_limit = model.tests_at_strain_limit();

@@ -247,7 +247,7 @@ struct DemDiagnosis {
   // at 5 values of its first parameter from absent to its far bound, the base at the null's fit;
   // where its test reaches 50 % and 80 % power, and what the workflow names there. The first
   // design is the noise as run; the others what more model seeds and specimens per row would buy
-  // (the same surrogates: their error stays).
+  // (the same surrogates: their error stays). Empty when a twin could not be evaluated.
   struct PowerDesign {
     NoiseDesign noise;
     std::vector<fitting::PowerCurve> curves;
