@@ -883,14 +883,17 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       const auto [d, noise_scale] = diagnose_scaled(fit_model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
-      if (truth != "none") try {  // obs hold the sigmas the diagnosis used
-          const auto twin = fitting::noise_free_twin(fit_model, obs, p, truth, serial(def.diagnose));
-          trial.lambda = twin.lambda, trial.power = twin.power, trial.twin_named = twin.named;
-          trial.lambda_unfitted = twin.lambda_unfitted, trial.twin_fitted = twin.fitted_delta_chi2;
+      if (truth != "none") try {
+          // The first design is as run: its rows have the diagnosis' sigmas, and its twin is the trial's.
           for (const auto nd : power_designs(md.seeds)) {
             auto rows = as_measured;
             set_noise(fit_model, rows, noise_scale, nd);
-            trial.power_by_design.emplace_back(nd, fitting::noise_free_twin(fit_model, rows, p, truth, serial(def.diagnose)).power);
+            const auto twin = fitting::noise_free_twin(fit_model, rows, p, truth, serial(def.diagnose));
+            if (trial.power_by_design.empty()) {
+              trial.lambda = twin.lambda, trial.power = twin.power, trial.twin_named = twin.named;
+              trial.lambda_unfitted = twin.lambda_unfitted, trial.twin_fitted = twin.fitted_delta_chi2;
+            }
+            trial.power_by_design.emplace_back(nd, twin.power);
           }
         } catch (const NumericalFailure& e) {
           if (md.log) md.log(fmt::format("dem-gbm trial {} {}: no noise-free twin: {}", truth, t, e.what()));
