@@ -883,6 +883,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       const auto [d, noise_scale] = diagnose_scaled(fit_model, obs, serial(def.diagnose));
       trial.named = d.added.empty() ? "none" : d.added.front();
       trial.named_right = trial.named == truth;
+      trial.null_restarted = d.null_restarted;
       if (truth != "none") try {
           // The first design is as run: its rows have the diagnosis' sigmas, and its twin is the trial's.
           for (const auto nd : power_designs(md.seeds)) {
@@ -973,6 +974,11 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
       md += "\n";
     }
   }
+  std::size_t counted = 0, restarted = 0;
+  for (const auto& t : trials)
+    if (t.named != "failed") ++counted, restarted += t.null_restarted;
+  md += fmt::format("\nThe null fit went lower from another start than from the given base (a surrogate flat where the "
+                    "base starts) in {} of {} files.\n", restarted, counted);
   if (failed) {
     md += fmt::format("\n{} trial(s) not counted, no replicate of their file ran:\n", failed);
     for (const auto& t : trials)

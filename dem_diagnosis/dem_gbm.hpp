@@ -305,6 +305,7 @@ struct DemTrial {
   unsigned replicates = 0;           // in the trial file: a replicate whose run failed is left out
   std::size_t at_strain_limit = 0;   // its tests read at the strain limit (DemGbmModel::tests_at_strain_limit)
   std::string failure;               // the first failed replicate's error
+  bool null_restarted = false;       // its null fit went lower from another start than the given base (fitting::Diagnosis)
   // The trial file's noise-free twin (fitting/power.hpp): the surrogates' prediction at the hidden
   // point with the trial's sigmas. Its test's noncentrality and power, and the effect it names:
   // the rate a perfect workflow would reach, and whether a rival mimics the hidden effect. NaN and

@@ -180,10 +180,51 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
 
 double chi2_of(const FitResult& f) { return f.rss; }
 
+// Where the null fit starts: the given base, or the model's other start whose fit goes lowest
+// where it beats the given base's by more than a decision could notice (1e-6 of the chi-square).
+// A file the given base fits best is fitted as before, to the bit; `restarted` says whether
+// another start won.
+std::vector<double> null_start(const DiscrepancyModel& model, const CachedModel& cached, std::span<const Observation> obs,
+                               const Layout& L, const std::vector<double>& given, const DiagnoseDef& def, bool& restarted) {
+  restarted = false;
+  const auto starts = model.base_starts();
+  if (starts.empty()) return given;
+  std::vector<double> best = given;
+  auto fit = fit_active(cached, obs, L, {}, given, def);
+  double best_rss = fit.values.empty() ? kInf : fit.rss;
+  for (const auto& s : starts) {
+    if (s.size() != L.base.size())
+      throw_input_error("", 0, "base_starts", "{}: a start has {} values for {} base parameters", model.name(), s.size(),
+                        L.base.size());
+    auto from = given;
+    std::copy(s.begin(), s.end(), from.begin());
+    fit = fit_active(cached, obs, L, {}, from, def);
+    if (fit.values.empty() || !std::isfinite(fit.rss)) continue;
+    if (std::isfinite(best_rss) && !(fit.rss < best_rss - 1e-6 * std::max(1.0, best_rss))) continue;
+    best = std::move(from), best_rss = fit.rss, restarted = true;
+  }
+  return best;
+}
 
 }  // namespace
 
 void decorrelate(std::span<const Observation> observations, std::span<double> r) { Decorrelation(observations).apply(r); }
+
+std::vector<std::vector<double>> DiscrepancyModel::base_starts() const {
+  const auto base = base_parameters();
+  std::vector<std::vector<double>> starts;
+  for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    std::vector<double> s;
+    bool moved = false;
+    for (const auto& p : base) {
+      const bool spread = !p.fixed && std::isfinite(p.lower) && std::isfinite(p.upper);
+      s.push_back(spread ? p.lower + f * (p.upper - p.lower) : p.initial);
+      moved = moved || spread;
+    }
+    if (moved) starts.push_back(std::move(s));
+  }
+  return starts;
+}
 
 std::vector<double> given_parameters(const DiscrepancyModel& model) {
   std::vector<double> x;
@@ -455,7 +496,7 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
   auto bic_of = [&](double chi2, std::size_t k) { return criterion(chi2, k, std::log(static_cast<double>(n))); };
 
   std::set<std::size_t> active;
-  std::vector<double> start = given;
+  std::vector<double> start = null_start(model, cached, work, L, given, def, d.null_restarted);
   for (int round = 0; round < def.max_rounds; ++round) {
     Round r;
     for (auto e : active) r.active.push_back(L.effects[e].name);
@@ -615,7 +656,9 @@ FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> o
   std::vector<Observation> work(obs.begin(), obs.end());
   const CachedModel cached(model, work);
   ErrorModel em;
-  return fit_settled(cached, work, L, {}, given_parameters(model), def, em);
+  bool restarted = false;
+  const auto start = null_start(model, cached, work, L, given_parameters(model), def, restarted);
+  return fit_settled(cached, work, L, {}, start, def, em);
 }
 
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {

@@ -9,8 +9,9 @@
 //  1. evaluate the base model as given and normalise the residuals by the measurement sigma;
 //  2. localise the disagreement: per group, per contiguous range of the ordering coordinate x
 //     (e.g. sigma3), and its trend with x;
-//  3. fit the null model (the base with its free parameters refitted) and every candidate effect
-//     together with those free base parameters (Ceres, bounds, covariance);
+//  3. fit the null model (the base with its free parameters refitted, from the given values and
+//     from the model's base_starts()) and every candidate effect together with those free base
+//     parameters, from the null's fit (Ceres, bounds, covariance);
 //  4. score each candidate against the null: with the given sigmas (and the rows' shared errors:
 //     the generalised chi-square), the chi-square drop and its
 //     likelihood-ratio p-value; with an estimated error model (ErrorModel), an F test with the
@@ -97,6 +98,11 @@ public:
   virtual std::string name() const = 0;
   // Base parameters at their given values; free ones are refitted in the null and every candidate.
   virtual std::vector<Parameter> base_parameters() const = 0;
+  // Other points the null fit starts from (each a value per base parameter): the fit from the
+  // given base is kept unless one of these goes lower. By default 5 points across the ranges of
+  // the free, bounded base parameters (the fractions 0.1, 0.3, ... 0.9 of each): a surrogate or a
+  // table can be flat where the base starts, and a fit from there stops at once.
+  virtual std::vector<std::vector<double>> base_starts() const;
   virtual std::vector<Effect> effects() const = 0;
   // One response per observation; return false outside the model's domain. Must be thread safe.
   virtual bool predict(std::span<const Observation> observations, std::span<const double> parameters,
@@ -178,6 +184,7 @@ struct Diagnosis {
   Localisation base_where;
   std::vector<Round> rounds;
   std::vector<std::string> added;         // effects the workflow added, in order
+  bool null_restarted = false;            // the null fit went lower from one of base_starts() than from the given base
   FitResult final_fit;                    // all parameters (base + every effect), names included
   double gap_before_rms = 0;              // RMS of (prediction - value) over every row, base as given [response units]
   double gap_after_rms = 0;               // same, final model
@@ -194,9 +201,10 @@ struct Diagnosis {
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> observations,
                    const DiagnoseDef& def = {});
 
-// The first round's null fit of diagnose() on the same rows: the base refitted from its given
-// values with every effect absent (with an estimated error model, until its sigmas settle), the
-// same bits. For a caller that scales the rows' noise by the null's prediction before diagnosing.
+// The first round's null fit of diagnose() on the same rows: the base refitted with every effect
+// absent, from its given values or the model's base_starts() (with an estimated error model, until
+// its sigmas settle), the same bits. For a caller that scales the rows' noise by the null's
+// prediction before diagnosing.
 FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> observations, const DiagnoseDef& def = {});
 
 // The error model that best explains residuals e (prediction - value) of the observations whose

@@ -26,58 +26,6 @@ double test_power(double lambda, std::size_t extra, double dof, bool estimated, 
   return bm::cdf(bm::complement(bm::non_central_chi_squared_distribution<double>(k, lambda), critical));
 }
 
-namespace {
-
-// The model with its base parameters starting elsewhere: a multi-start null on the twin.
-class StartedAt : public DiscrepancyModel {
-public:
-  StartedAt(const DiscrepancyModel& model, std::vector<double> base) : model_(model), base_(std::move(base)) {}
-  std::string name() const override { return model_.name(); }
-  std::vector<Parameter> base_parameters() const override {
-    auto p = model_.base_parameters();
-    for (std::size_t k = 0; k < p.size(); ++k) p[k].initial = base_[k];
-    return p;
-  }
-  std::vector<Effect> effects() const override { return model_.effects(); }
-  bool predict(std::span<const Observation> observations, std::span<const double> parameters,
-               std::span<double> responses) const override {
-    return model_.predict(observations, parameters, responses);
-  }
-
-private:
-  const DiscrepancyModel& model_;
-  std::vector<double> base_;
-};
-
-// The null's best fit to the twin from its given base and from 5 points across the free, bounded
-// base parameters' ranges (a surrogate can be flat where the base starts, and a fit from there
-// stops at once): the base values it found.
-std::vector<double> best_null_start(const DiscrepancyModel& model, std::span<const Observation> twin, const DiagnoseDef& def) {
-  const auto base = model.base_parameters();
-  std::vector<std::vector<double>> starts(1);
-  for (const auto& p : base) starts.front().push_back(p.initial);
-  for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
-    auto s = starts.front();
-    bool moved = false;
-    for (std::size_t k = 0; k < base.size(); ++k)
-      if (!base[k].fixed && std::isfinite(base[k].lower) && std::isfinite(base[k].upper))
-        s[k] = base[k].lower + f * (base[k].upper - base[k].lower), moved = true;
-    if (moved) starts.push_back(std::move(s));
-  }
-  std::vector<double> best = starts.front();
-  double best_rss = std::numeric_limits<double>::infinity();
-  for (const auto& s : starts) {
-    const auto fit = fit_null(StartedAt(model, s), twin, def);
-    const bool better = std::isinf(best_rss) ? std::isfinite(fit.rss) : fit.rss < best_rss - 1e-9 * std::max(1.0, best_rss);
-    if (fit.values.empty() || !better) continue;
-    best_rss = fit.rss;
-    best.assign(fit.values.begin(), fit.values.begin() + static_cast<std::ptrdiff_t>(base.size()));
-  }
-  return best;
-}
-
-}  // namespace
-
 TwinOutcome noise_free_twin(const DiscrepancyModel& model, std::span<const Observation> observations,
                             std::span<const double> truth, const std::string& effect, const DiagnoseDef& def) {
   for (const auto& o : observations)
@@ -101,7 +49,7 @@ TwinOutcome noise_free_twin(const DiscrepancyModel& model, std::span<const Obser
   decorrelate(twin, y_off);
   auto d_def = def;
   d_def.outlier_alpha = 0;  // a noise-free file has no outlier
-  const auto d = diagnose(StartedAt(model, best_null_start(model, twin, d_def)), twin, d_def);
+  const auto d = diagnose(model, twin, d_def);  // its null from the model's base_starts() too
   TwinOutcome out;
   for (double r : y_off) out.lambda_unfitted += r * r;
   if (!d.added.empty()) out.named = d.added.front();

@@ -45,12 +45,12 @@ struct TwinOutcome {
 };
 
 // The twin of `observations` (their sigmas given, as the diagnosis used them; shared errors kept)
-// at the parameter vector `truth`, and its first round's test of `effect`. Its diagnosis starts
-// the base where the null fits the twin best from the given values and 5 points across the free
-// base parameters' bounds: a fit from the given values alone can stop where a surrogate is flat
-// and so overstate lambda up to lambda_unfitted. InputError when a row's sigma is not given (an
-// error model estimated on noise-free residuals would be zero) or the effect is not a candidate;
-// NumericalFailure when the model cannot be evaluated at `truth`.
+// at the parameter vector `truth`, and its first round's test of `effect`. Its diagnosis, like
+// every one, fits the null from the given base and from the model's base_starts(): a fit from the
+// given values alone can stop where a surrogate is flat and so overstate lambda up to
+// lambda_unfitted. InputError when a row's sigma is not given (an error model estimated on
+// noise-free residuals would be zero) or the effect is not a candidate; NumericalFailure when the
+// model cannot be evaluated at `truth`.
 TwinOutcome noise_free_twin(const DiscrepancyModel& model, std::span<const Observation> observations,
                             std::span<const double> truth, const std::string& effect, const DiagnoseDef& def = {});
 

@@ -269,6 +269,9 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                          g4(s.delta_aicc), g4(s.delta_bic), s.significant ? "yes" : "no", fitted);
     }
     out += "\n";
+    if (k == 0 && d.null_restarted)
+      out += "The null was fitted from another start across the base's bounds: from the given base the fit stopped higher "
+             "(a surrogate flat where the base starts).\n\n";
   }
   out += power_markdown(r);
   if (r.crack_runs.size() == 2) {

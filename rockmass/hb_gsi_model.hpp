@@ -37,6 +37,12 @@ public:
 
   std::string name() const override { return "hb-gsi"; }
   std::vector<fitting::Parameter> base_parameters() const override;
+  // None: the base starts at the intact fit and the envelope is smooth in it. Tried on the 5,040
+  // files of `diagnose-trials --variants all --seeds 60`, the 5 default starts across the bounds
+  // (sigma_ci up to 9e4 MPa) changed one file under the squared loss (a standard error by
+  // 0.04 %), and under the Cauchy loss moved one file's null to a fit that discounts good rows
+  // (an interval of +-1e5), which then named the wrong effect.
+  std::vector<std::vector<double>> base_starts() const override { return {}; }
   std::vector<fitting::Effect> effects() const override;
   bool predict(std::span<const fitting::Observation> observations, std::span<const double> parameters,
                std::span<double> responses) const override;

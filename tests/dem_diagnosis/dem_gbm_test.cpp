@@ -185,15 +185,16 @@ TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its abse
   CHECK(r[1].absent == 9);
 }
 
-TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran and lists those with no replicate left, with why") {
+TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran, lists those with no replicate left with why, and counts the restarted nulls") {
   std::vector<DemTrial> trials(4);
   trials[0].truth = "none", trials[0].named = "none", trials[0].named_right = true;
   trials[1].truth = "none", trials[1].named = "failed", trials[1].seed = 1004, trials[1].failure = "no peak before the strain limit";
   trials[2].truth = "boundary_damage", trials[2].named = "boundary_damage", trials[2].named_right = true, trials[2].within_ci = true;
   trials[3].truth = "boundary_damage", trials[3].named = "none";
   trials[2].power = 0.9, trials[2].twin_named = "boundary_damage";
-  trials[3].power = 0.45, trials[3].twin_named = "none";
+  trials[3].power = 0.45, trials[3].twin_named = "none", trials[3].null_restarted = true;
   const auto md = dem_confusion_markdown(trials, {"boundary_damage"});
+  CHECK(md.find("in 1 of 3 files") != std::string::npos);
   CHECK(md.find("| none | 1 | 0 | 1/1 | - | - | - |") != std::string::npos);
   CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 | 1/2 | 1.4/2 | 1/2 |") != std::string::npos);
   CHECK(md.find("1 trial(s) not counted") != std::string::npos);

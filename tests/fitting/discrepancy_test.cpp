@@ -51,6 +51,51 @@ std::vector<Observation> data(double c, double d, double x0, unsigned seed, doub
 
 }  // namespace
 
+// y = 1 + 2 x + max(a, 0) + c x^2: flat in a below 0. Without other starts the null keeps a
+// where it is given.
+class FlatBase : public DiscrepancyModel {
+public:
+  FlatBase(double a, bool other_starts) : a_(a), other_starts_(other_starts) {}
+  std::string name() const override { return "flat base"; }
+  std::vector<Parameter> base_parameters() const override { return {{"a", a_, -2.0, 2.0}}; }
+  std::vector<std::vector<double>> base_starts() const override {
+    return other_starts_ ? DiscrepancyModel::base_starts() : std::vector<std::vector<double>>{};
+  }
+  std::vector<Effect> effects() const override { return {{"bend", "curvature", {{"c", 0.0, -5, 5, {0.5, -0.5}}}}}; }
+  bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
+    for (std::size_t k = 0; k < obs.size(); ++k) out[k] = 1 + 2 * obs[k].x + std::max(p[0], 0.0) + p[1] * obs[k].x * obs[k].x;
+    return true;
+  }
+
+private:
+  double a_;
+  bool other_starts_;
+};
+
+TEST_CASE("discrepancy: the null fit starts from the model's other starts where the given base stops short") {
+  auto obs = data(0, 0, 5, 3);
+  for (auto& o : obs) o.value += 0.5;  // a = 0.5, no bend
+  const FlatBase stuck(-1, false), restarted(-1, true);
+  const auto from_given = fit_null(stuck, obs);
+  CHECK(from_given.value("a") == -1.0);
+  CHECK(from_given.rss > 400);  // 21 rows 5 sigma off
+  const auto null = fit_null(restarted, obs);
+  CHECK(null.value("a") == approx(0.5).epsilon(0.1));
+  CHECK(null.rss < 45);  // chi-square(20) at p 0.002
+  // The stuck null names a bend that is not there (it takes up the offset); from the other starts nothing.
+  CHECK(diagnose(stuck, obs).added == std::vector<std::string>{"bend"});
+  const auto d = diagnose(restarted, obs);
+  CHECK(d.null_restarted);
+  CHECK(d.added.empty());
+  CHECK(d.rounds.front().null_chi2 == null.rss);
+  // Where the given base is best, the other starts change nothing, to the bit.
+  const FlatBase given_best(0.5, true), given_only(0.5, false);
+  const auto a = diagnose(given_best, obs), b = diagnose(given_only, obs);
+  CHECK_FALSE(a.null_restarted);
+  CHECK(a.rounds.front().null_fit.values == b.rounds.front().null_fit.values);
+  CHECK(a.final_fit.values == b.final_fit.values);
+}
+
 TEST_CASE("discrepancy: names the effect that made the data and shrinks the gap") {
   const Toy toy;
   const auto bent = diagnose(toy, data(0.05, 0, 5, 1));

@@ -211,7 +211,7 @@ TEST_CASE("power: the twin's null is fitted from several starts, not only where 
   CHECK(twin.lambda_unfitted == approx(whole).epsilon(1e-9));
   CHECK(twin.lambda == approx(about_mean).epsilon(1e-4));
   CHECK(twin.lambda < 0.5 * twin.lambda_unfitted);
-  CHECK(fit_null(model, twin_rows_of(model, obs, {-1.0, c})).rss == approx(whole).epsilon(1e-9));  // stuck from a = -1
+  CHECK(fit_null(model, twin_rows_of(model, obs, {-1.0, c})).rss == approx(twin.lambda).epsilon(1e-9));  // the same null
 }
 
 TEST_CASE("power: a twin needs every row's sigma and a candidate effect") {
