@@ -244,6 +244,12 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                        "and specimens. z uses each row's sigma below; the RMS gaps in MPa weigh every row alike, so a "
                        "row of large scatter can grow while the fit closes the gap where the noise is small.\n\n",
                        r.seeds);
+    if (r.dem.chi2_after > r.dem.chi2_before && r.surrogate.chi2_after <= r.surrogate.chi2_before)
+      out += fmt::format("**The DEM does not confirm the final fit:** run by the DEM its chi-square is {} against the base's "
+                         "{}, where the surrogates predict {} against {}. The surrogates are wrong at the final point by more "
+                         "than their leave-one-out error says; the base as given is the better model until DEM points there "
+                         "say otherwise.\n\n",
+                         g4(r.dem.chi2_after), g4(r.dem.chi2_before), g4(r.surrogate.chi2_after), g4(r.surrogate.chi2_before));
   } else {
     out += fmt::format("\nThe final fit could not be run by the DEM: {}\n\n", r.dem_error);
   }

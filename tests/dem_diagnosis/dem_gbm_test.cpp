@@ -404,3 +404,19 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
           d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
           " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
 }
+
+TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates' final fit") {
+  DemDiagnosis r;
+  fitting::Observation o;
+  o.label = "ucs", o.group = "ucs", o.value = 20, o.sigma = 4, o.sigma_given = true;
+  r.observations = {o};
+  r.diagnosis.base_responses = {20}, r.diagnosis.final_responses = {18};
+  r.dem_base_responses = {20.2}, r.dem_final_responses = {12};
+  r.surrogate.chi2_before = 3.1, r.surrogate.chi2_after = 2.2;
+  r.dem.chi2_before = 3.3, r.dem.chi2_after = 6.5;
+  const auto worse = gbmlab::reports::dem_diagnosis_markdown(r);
+  CHECK(worse.find("The DEM does not confirm the final fit") != std::string::npos);
+  CHECK(worse.find("its chi-square is 6.5 against the base's 3.3") != std::string::npos);
+  r.dem.chi2_after = 3.0;  // confirmed: the DEM finds the final fit better too
+  CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("does not confirm") == std::string::npos);
+}
