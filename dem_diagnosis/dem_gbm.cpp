@@ -977,8 +977,8 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
   std::size_t counted = 0, restarted = 0;
   for (const auto& t : trials)
     if (t.named != "failed") ++counted, restarted += t.null_restarted;
-  md += fmt::format("\nThe null fit went lower from another start than from the given base (a surrogate flat where the "
-                    "base starts) in {} of {} files.\n", restarted, counted);
+  md += fmt::format("\nThe null fit went lower from another start than from the given base in {} of {} files.\n", restarted,
+                    counted);
   if (failed) {
     md += fmt::format("\n{} trial(s) not counted, no replicate of their file ran:\n", failed);
     for (const auto& t : trials)

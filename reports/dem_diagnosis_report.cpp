@@ -276,8 +276,8 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
     }
     out += "\n";
     if (k == 0 && d.null_restarted)
-      out += "The null was fitted from another start across the base's bounds: from the given base the fit stopped higher "
-             "(a surrogate flat where the base starts).\n\n";
+      out += "The null was fitted from another start across the base's bounds: from the given base the fit stopped "
+             "higher.\n\n";
   }
   out += power_markdown(r);
   if (r.crack_runs.size() == 2) {
