@@ -167,6 +167,14 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
   for (int guard = 0; guard < 64; ++guard) {
     for (std::size_t k = 0; k < varying.size(); ++k) p.parameters[varying[k]].initial = choices[k][pick[k]];
     auto fit = least_squares(p, def);
+    // Stopped by the iteration cap while still going down a long, flat valley (two parameters
+    // trading off on a surrogate): it goes on from there with a fresh trust region, a few times,
+    // so that a fit is not thrown out for its length.
+    for (int more = 0; more < 4 && !fit.converged && fit.iterations > def.max_iterations && std::isfinite(fit.rss); ++more) {
+      auto from = p;
+      for (std::size_t k = 0; k < from.parameters.size(); ++k) from.parameters[k].initial = fit.values[k];
+      fit = least_squares(from, def);
+    }
     if (std::isfinite(fit.rss) && (!have || fit.rss < best.rss - 1e-12 * std::abs(best.rss))) {
       best = std::move(fit);
       have = true;
