@@ -38,6 +38,7 @@ struct DiagnoseOptions {
   double alpha = 0.05, confined_ratio = 0.08;
   bool as_json = false, force = false, no_plot = false;
   DemOptions dem;
+  std::size_t refinements = 3;
 };
 
 // The base free keys of dem-gbm by default: the grain boundaries' strengths (sigma_t <-> sigma_b,
@@ -78,6 +79,7 @@ void run_dem_diagnose(const DiagnoseOptions& o, const fitting::DiagnoseDef& def)
   dd.diagnose.max_rounds = o.dem.rounds;
   dd.max_confinements = o.dem.max_confinements;
   dd.confined_ratio = o.confined_ratio;
+  dd.refinements = o.refinements;
   const auto result = dem_diagnosis::diagnose_dem_gbm(rockmass::read_lab_csv(o.measured), dd);
   if (!ensemble::is_root()) return;
   OutputSet files(o.out, o.force);
@@ -313,6 +315,10 @@ void add_diagnose_commands(CLI::App& app) {
   d->add_flag("--force", o->force, "overwrite existing report files");
   d->add_flag("--no-plot", o->no_plot, "no gnuplot picture");
   add_dem_options(d, o->dem, true);
+  d->add_option("--refinements", o->refinements,
+                "dem-gbm: times a final fit the DEM does not confirm (the surrogates off by more than twice their leave-one-out error) "
+                "joins the design and the diagnosis reruns; 0: never")
+      ->capture_default_str();
   d->footer("Effects of hb-gsi: interlock, disturbance, curvature, tension_cutoff, intermediate_stress (true-triaxial "
             "rows). Measurement scatter: a sigma1_sd_MPa column is taken as given (chi-square tests); without one it is "
             "estimated with every fit, sd^2 = sd_abs^2 + (c sigma1)^2, and effects are tested by F tests.\n"

@@ -158,6 +158,7 @@ struct DemGbmModel::Subspace {
   std::vector<FreeKey> keys;             // per dim
   calibration::CalibrationDef cal;
   std::vector<calibration::Evaluation> evaluations;
+  std::vector<calibration::Evaluation> learned;  // fitted points the DEM ran (learn()), after the design's
   std::vector<std::vector<double>> trained_u;   // unit coordinates of every training point
   std::vector<std::map<std::string, double>> trained_y;
   std::vector<fitting::GaussianProcess> gp;     // per response
@@ -326,42 +327,61 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
     for (const auto& e : s->scatter) add(e);
   }
   if (def_.stop && def_.stop->load()) throw Interrupted("diagnosis interrupted; finished tests are kept: rerun the same command");
-  // Training: its own points and those of every model it contains (the effects absent there).
-  auto absorb = [&](const Subspace& from) {
-    for (const auto& e : from.evaluations) {
-      if (!e.ok) continue;
-      std::vector<double> u(d);
-      for (std::size_t k = 0; k < d; ++k) {
-        const auto it = std::find(from.dims.begin(), from.dims.end(), s->dims[k]);
-        double v;
-        if (it != from.dims.end()) {
-          v = e.values[static_cast<std::size_t>(it - from.dims.begin())];
-        } else {  // absent in that model
-          const auto& q = *parameter_at_[s->dims[k]];
-          v = from_fit(q.key, q.absent);
-        }
-        u[k] = fitting::to_unit(bound_of(s->keys[k]), v);
-      }
-      s->trained_u.push_back(u);
-      s->trained_y.push_back(e.responses);
-    }
-  };
-  absorb(*s);
-  for (const auto& [other_active, other] : subspaces_)
-    if (std::includes(active.begin(), active.end(), other_active.begin(), other_active.end())) absorb(*other);
-  if (s->trained_u.size() < 3)
-    throw NumericalFailure(fmt::format("dem-gbm {} model: fewer than three design points ran; see {}/evaluations/ for the failures",
-                                       s->name, s->cal.out.string()));
-  // No wiggle shorter than the design's spacing: below it a DEM response is scatter.
-  const double spacing = std::pow(static_cast<double>(s->trained_u.size()), -1.0 / static_cast<double>(d));
-  for (const auto& t : def_.responses) {
-    std::vector<double> y;
-    for (const auto& r : s->trained_y) y.push_back(r.at(t.name));
-    s->gp.push_back(fitting::fit_gaussian_process(s->trained_u, y, 1e-4, spacing));
-  }
+  train(*s);
   auto& ref = *s;
   subspaces_.emplace(active, std::move(s));
   return ref;
+}
+
+// With mutex_ held: s's surrogates from its own points (the design's, then the learned ones) and
+// those of every model it contains, with the effects absent there.
+void DemGbmModel::train(Subspace& s) const {
+  const std::size_t d = s.keys.size();
+  s.trained_u.clear(), s.trained_y.clear(), s.gp.clear();
+  auto absorb = [&](const Subspace& from) {
+    for (const auto* points : {&from.evaluations, &from.learned})
+      for (const auto& e : *points) {
+        if (!e.ok) continue;
+        std::vector<double> u(d);
+        for (std::size_t k = 0; k < d; ++k) {
+          const auto it = std::find(from.dims.begin(), from.dims.end(), s.dims[k]);
+          double v;
+          if (it != from.dims.end()) {
+            v = e.values[static_cast<std::size_t>(it - from.dims.begin())];
+          } else {  // absent in that model
+            const auto& q = *parameter_at_[s.dims[k]];
+            v = from_fit(q.key, q.absent);
+          }
+          u[k] = fitting::to_unit(bound_of(s.keys[k]), v);
+        }
+        s.trained_u.push_back(u);
+        s.trained_y.push_back(e.responses);
+      }
+  };
+  absorb(s);
+  for (const auto& [other_active, other] : subspaces_)
+    if (other.get() != &s && std::includes(s.active.begin(), s.active.end(), other_active.begin(), other_active.end()))
+      absorb(*other);
+  if (s.trained_u.size() < 3)
+    throw NumericalFailure(fmt::format("dem-gbm {} model: fewer than three design points ran; see {}/evaluations/ for the failures",
+                                       s.name, s.cal.out.string()));
+  // No wiggle shorter than the design's spacing: below it a DEM response is scatter.
+  const double spacing = std::pow(static_cast<double>(s.trained_u.size()), -1.0 / static_cast<double>(d));
+  for (const auto& t : def_.responses) {
+    std::vector<double> y;
+    for (const auto& r : s.trained_y) y.push_back(r.at(t.name));
+    s.gp.push_back(fitting::fit_gaussian_process(s.trained_u, y, 1e-4, spacing));
+  }
+}
+
+void DemGbmModel::learn(std::span<const double> parameters, const std::string& label) const {
+  share_null_specimens(def_.out, label);  // as confirm() ran it
+  auto e = run_point(parameters, def_.first_seed, def_.seeds, label, true, {});  // confirm()'s runs, counted there
+  auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
+  std::lock_guard lock(mutex_);
+  s.learned.push_back(std::move(e));
+  for (auto& [active, t] : subspaces_)
+    if (std::includes(active.begin(), active.end(), s.active.begin(), s.active.end())) train(*t);
 }
 
 void DemGbmModel::build() const {
@@ -733,37 +753,78 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
                       "least {}",
                       out.observations.size(), k, k + 2);
   model.build();
-  std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, serial(def.diagnose));
-  out.catalogue = model.catalogue();
-  out.seed_cv = model.seed_cv();
-  out.seed_correlation = model.seed_correlation();
-  out.scatter_sample = model.scatter_sample();
-  out.surrogate_error_MPa = model.surrogate_error();
-  out.final_overrides = model.overrides_of(out.diagnosis.final_fit.values);
   double ucs = 0;
   std::size_t n_ucs = 0;
   for (const auto& o : out.observations)
     if (o.group == "ucs") ucs += o.value, ++n_ucs;
   out.ucs_MPa = ucs / static_cast<double>(n_ucs);
   out.confined_threshold_MPa = def.confined_ratio * out.ucs_MPa;
+  out.refine_z = def.refine_z;
+  const auto measured_rows = out.observations;  // every pass sets their noise anew
+  const auto given = fitting::given_parameters(model);
+  std::map<std::string, double> base;  // the material as given: the null design's first point
+  for (std::size_t pass = 0;; ++pass) {
+    out.observations = measured_rows;
+    std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, serial(def.diagnose));
+    out.final_run = pass == 0 ? "confirm_final" : fmt::format("confirm_final_{}", pass + 1);
+    out.dem_base_responses.clear(), out.dem_final_responses.clear();
+    out.final_check = {};
+    try {
+      if (pass == 0) base = model.confirm(given, "confirm_base");
+      const auto final = model.confirm(out.diagnosis.final_fit.values, out.final_run);
+      for (const auto& o : out.observations) {
+        out.dem_base_responses.push_back(base.at(response_name(o)));
+        out.dem_final_responses.push_back(final.at(response_name(o)));
+      }
+    } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
+      out.dem_base_responses.clear(), out.dem_final_responses.clear();
+      out.dem_error = e.what();
+      break;
+    }
+    const auto& obs = out.observations;
+    auto& check = out.final_check;
+    check.values = out.diagnosis.final_fit.values;
+    check.overrides = model.overrides_of(check.values);
+    check.run = out.final_run;
+    check.added = out.diagnosis.added;
+    const auto loo = model.surrogate_error();
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const double sd = std::max(loo.at(response_name(obs[i])), 1e-12);
+      const double z = (out.dem_final_responses[i] - out.diagnosis.final_responses[i]) / sd;
+      if (i == 0 || std::abs(z) > std::abs(check.z))
+        check.row = obs[i].label, check.surrogate_MPa = out.diagnosis.final_responses[i], check.dem_MPa = out.dem_final_responses[i],
+        check.z = z;
+    }
+    check.chi2_surrogate = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa).chi2_after;
+    check.chi2_dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa).chi2_after;
+    if (std::abs(check.z) <= def.refine_z || out.refinements.size() == def.refinements) break;
+    if (def.model.log)
+      def.model.log(fmt::format("dem-gbm: the surrogates miss the final fit's {} by {:.1f} times their error ({:.4g} against the DEM's "
+                                "{:.4g} MPa): the point joins the design and the diagnosis reruns",
+                                check.row, check.z, check.surrogate_MPa, check.dem_MPa));
+    out.refinements.push_back(check);
+    model.learn(check.values, check.run);
+  }
+  out.catalogue = model.catalogue();
+  out.seed_cv = model.seed_cv();
+  out.seed_correlation = model.seed_correlation();
+  out.scatter_sample = model.scatter_sample();
+  out.surrogate_error_MPa = model.surrogate_error();
+  out.final_overrides = model.overrides_of(out.diagnosis.final_fit.values);
   const auto& obs = out.observations;
   out.confined_n = static_cast<std::size_t>(
       std::count_if(obs.begin(), obs.end(), [&](const auto& o) { return confined(o, out.confined_threshold_MPa); }));
   out.surrogate = gaps_of(obs, out.diagnosis.base_responses, out.diagnosis.final_responses, out.confined_threshold_MPa);
-  try {
-    const auto base = model.confirm(fitting::given_parameters(model), "confirm_base");
-    const auto final = model.confirm(out.diagnosis.final_fit.values, "confirm_final");
-    for (const auto& o : obs) {
-      out.dem_base_responses.push_back(base.at(response_name(o)));
-      out.dem_final_responses.push_back(final.at(response_name(o)));
-    }
+  if (out.dem_error.empty()) {
     out.dem = gaps_of(obs, out.dem_base_responses, out.dem_final_responses, out.confined_threshold_MPa);
-    const auto& row = picture_row(obs);
-    out.crack_runs.push_back(model.crack_run(fitting::given_parameters(model), row, "base"));
-    out.crack_runs.push_back(model.crack_run(out.diagnosis.final_fit.values, row, "final"));
-  } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
-    out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
-    out.dem_error = e.what();
+    try {
+      const auto& row = picture_row(obs);
+      out.crack_runs.push_back(model.crack_run(given, row, "base"));
+      out.crack_runs.push_back(model.crack_run(out.diagnosis.final_fit.values, row, "final"));
+    } catch (const NumericalFailure& e) {
+      out.dem_base_responses.clear(), out.dem_final_responses.clear(), out.crack_runs.clear();
+      out.dem_error = e.what();
+    }
   }
   const auto& null_values = out.diagnosis.rounds.front().null_fit.values;
   try {  // an add-on: the diagnosis stands without it

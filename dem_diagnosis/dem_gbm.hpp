@@ -171,6 +171,10 @@ public:
   // specimens (common random numbers: its difference from the null design's runs is the point's,
   // not the packings'). The material as given is the null design's first point: no new run.
   std::map<std::string, double> confirm(std::span<const double> parameters, const std::string& label) const;
+  // Adds a point confirm() ran under `label` to the training of its model's surrogates and of every
+  // model that contains it, and refits them: where the surrogates were wrong, the fits now see the
+  // DEM. Not while fits run.
+  void learn(std::span<const double> parameters, const std::string& label) const;
   // The test of one row at a point, with its crack data, in runs/cracks_<label>/ (kept: a rerun
   // with the same point reads it; another point's material differs, so it runs again).
   CrackRun crack_run(std::span<const double> parameters, const fitting::Observation& row, const std::string& label) const;
@@ -184,6 +188,7 @@ private:
                                     const std::string& label, bool replay,
                                     const std::function<void(calibration::CalibrationDef&)>& adjust) const;
   Subspace& subspace(const std::vector<std::size_t>& active) const;
+  void train(Subspace& s) const;
   DemModelDef def_;
   std::vector<DemEffect> effects_;
   std::vector<double> base_initial_;  // in fit coordinates
@@ -211,6 +216,12 @@ struct DemDiagnoseDef {
   fitting::DiagnoseDef diagnose{.max_rounds = 1};  // 1 here: every further round runs new designs
   std::size_t max_confinements = 4;   // triaxial levels simulated, spread over the file's
   double confined_ratio = 0.08;       // the confined range: sigma3 > ratio x the measured UCS
+  // The final fit is run by the DEM; where the surrogates miss it by more than refine_z times their
+  // leave-one-out error on some row, the point is learned (DemGbmModel::learn) and the diagnosis
+  // rerun, at most `refinements` times (0: never). A fit goes where the surrogates promise most,
+  // and at the edge of a design that is often where they are wrong.
+  std::size_t refinements = 3;
+  double refine_z = 2;
 };
 
 // How far a model is from the measured rows, at the base as given (before) and the final fit (after).
@@ -240,6 +251,20 @@ struct DemDiagnosis {
   std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
   Gaps dem;
   std::string dem_error;
+  std::string final_run;     // the runs/ folder of the final fit's DEM suite
+  // A final fit the surrogates missed (DemDiagnoseDef::refinements), learned before the diagnosis reran.
+  struct Refinement {
+    std::vector<double> values;                    // the point, in fit coordinates
+    std::vector<std::string> overrides;            // the same, as material overrides
+    std::string run;                               // the runs/ folder of its DEM suite
+    std::vector<std::string> added;                // what that pass named
+    std::string row;                               // the row missed most
+    double surrogate_MPa = 0, dem_MPa = 0, z = 0;  // there: predicted, run, (run - predicted) / the surrogates' error
+    double chi2_surrogate = 0, chi2_dem = 0;       // the fit's generalised chi-square, predicted and run
+  };
+  std::vector<Refinement> refinements;
+  Refinement final_check;    // the same for the final fit reported (|z| <= refine_z: confirmed, or refinements ran out)
+  double refine_z = 2;
   // How the base and the final model break: their tests at the highest simulated confinement (the
   // UCS without a triaxial row) on the model's first seed. Empty when dem_error is set.
   std::vector<CrackRun> crack_runs;

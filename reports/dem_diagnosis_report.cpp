@@ -130,6 +130,41 @@ std::string cracks_script(const DemDiagnosis& r) {
   return out;
 }
 
+nlohmann::json refinement_json(const DemDiagnosis::Refinement& f) {
+  return {{"overrides", f.overrides}, {"run", f.run}, {"effects_added", f.added}, {"row", f.row},
+          {"surrogate_MPa", f.surrogate_MPa}, {"dem_MPa", f.dem_MPa}, {"z_surrogate_error", f.z},
+          {"chi2_surrogate", f.chi2_surrogate}, {"chi2_dem", f.chi2_dem}};
+}
+
+// A final fit the surrogates missed, learned before the diagnosis reran, and how the reported one fares.
+std::string refinement_markdown(const DemDiagnosis& r) {
+  std::string out;
+  if (!r.refinements.empty()) {
+    out += fmt::format("**The surrogates were refined {} time{}:** the final fit, run by the DEM, missed their prediction "
+                       "by more than {} times their leave-one-out error on some row; the point joined the design and the "
+                       "diagnosis reran.\n\n"
+                       "| pass | the fit's point | named | row missed most | surrogates | DEM | z | chi-square: surrogates | DEM |\n"
+                       "|---:|---|---|---|---:|---:|---:|---:|---:|\n",
+                       r.refinements.size(), r.refinements.size() == 1 ? "" : "s", g4(r.refine_z));
+    for (std::size_t k = 0; k < r.refinements.size(); ++k) {
+      const auto& f = r.refinements[k];
+      out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {:+.1f} | {} | {} |\n", k + 1, fmt::join(f.overrides, " "),
+                         f.added.empty() ? "none" : fmt::format("{}", fmt::join(f.added, ", ")), f.row, g4(f.surrogate_MPa),
+                         g4(f.dem_MPa), f.z, g4(f.chi2_surrogate), g4(f.chi2_dem));
+    }
+    out += "\n";
+  }
+  const auto& c = r.final_check;
+  if (!c.row.empty())
+    out += fmt::format("The final fit run by the DEM misses the surrogates most at {}: {} MPa predicted, {} run, z = {:+.1f} in "
+                       "units of their leave-one-out error{}.\n\n",
+                       c.row, g4(c.surrogate_MPa), g4(c.dem_MPa), c.z,
+                       std::abs(c.z) <= r.refine_z
+                           ? fmt::format(" (within {} times it: confirmed)", g4(r.refine_z))
+                           : fmt::format(" (beyond {} times it, after {} refinements: not confirmed)", g4(r.refine_z), r.refinements.size()));
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const DemDiagnosis& r) {
@@ -167,8 +202,17 @@ nlohmann::json to_json(const DemDiagnosis& r) {
                                {"confined_gap_after_MPa", r.dem.confined_after_MPa},
                                {"confined_shrink_fraction", r.dem.confined_shrink()},
                                {"chi2_before", r.dem.chi2_before},
-                               {"chi2_after", r.dem.chi2_after}}
+                               {"chi2_after", r.dem.chi2_after},
+                               {"run", r.final_run},
+                               {"refine_z", r.refine_z},
+                               {"largest_miss", refinement_json(r.final_check)}}
                         : json{{"error", r.dem_error}}},
+          {"refinements", [&] {
+             json a = json::array();
+             for (const auto& f : r.refinements) a.push_back(refinement_json(f));
+             return a;
+           }()},
+          {"null_restarted", d.null_restarted},
           {"cracks", [&] {
              json a = json::array();
              for (const auto& c : r.crack_runs)
@@ -250,8 +294,10 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                          "than their leave-one-out error says; the base as given is the better model until DEM points there "
                          "say otherwise.\n\n",
                          g4(r.dem.chi2_after), g4(r.dem.chi2_before), g4(r.surrogate.chi2_after), g4(r.surrogate.chi2_before));
+    out += refinement_markdown(r);
   } else {
     out += fmt::format("\nThe final fit could not be run by the DEM: {}\n\n", r.dem_error);
+    out += refinement_markdown(r);
   }
   out += "## Where the base simulation disagrees (z = (simulation - data) / sigma)\n\n";
   for (const auto& g : d.base_where.groups)

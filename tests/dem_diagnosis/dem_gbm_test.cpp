@@ -289,7 +289,16 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   REQUIRE(d.dem_final_responses.size() == d.observations.size());
   // The base as given is the null design's first point, not run again; the final fit is run.
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "confirm_base"));
-  CHECK(std::filesystem::exists(t.model.out / "runs" / "confirm_final" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+  CHECK(std::filesystem::exists(t.model.out / "runs" / d.final_run / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+  // The final fit reported is the DEM's within twice the surrogates' error on every row, or the
+  // refinements ran out; each refinement was a fit the surrogates missed by more, and it ran again.
+  CHECK((std::abs(d.final_check.z) <= 2 || d.refinements.size() == dd.refinements));
+  CHECK(d.final_run == (d.refinements.empty() ? "confirm_final" : fmt::format("confirm_final_{}", d.refinements.size() + 1)));
+  for (const auto& f : d.refinements) {
+    CHECK(std::abs(f.z) > 2);
+    CHECK(f.run != d.final_run);
+  }
+  MESSAGE("refinements ", d.refinements.size(), "; the final fit's largest miss ", d.final_check.row, " z = ", d.final_check.z);
   CHECK(d.dem_base_responses.front() == approx(model.confirm(fitting::given_parameters(model), "unused").at("sigma_t_MPa")));
   // Run by the DEM, the final fit is nearer the data than the base in the fit's own measure (the
   // generalised chi-square with the rows' noise), and on the row damage acts on: the tensile strength comes down to the
@@ -301,6 +310,7 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   // surrogate's error, four times as large at twice the value), and the diagnosis scaled it by
   // the null fit's prediction, not by the measured value.
   model.build();  // every candidate's surrogates, as the diagnosis had them (their leave-one-out error is in sigma)
+  for (const auto& f : d.refinements) model.learn(f.values, f.run);
   const auto as_measured = dem_observations(lab, 4);
   auto measured_scale = as_measured, doubled = as_measured, rebuilt = as_measured;
   set_noise(model, measured_scale);
@@ -337,7 +347,7 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   const auto &base_cracks = d.crack_runs[0], &final_cracks = d.crack_runs[1];
   CHECK(base_cracks.label == "base");
   CHECK(base_cracks.value_MPa == strength_of("null"));
-  CHECK(final_cracks.value_MPa == strength_of("confirm_final"));
+  CHECK(final_cracks.value_MPa == strength_of(d.final_run));
   for (const auto& c : d.crack_runs) {
     CHECK(c.response == "sigma1_MPa@10");
     CHECK(c.test == "biaxial_10MPa");
@@ -380,6 +390,21 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(quiet.noise.specimens_per_row == 16);
   for (std::size_t k = 0; k < 5; ++k) CHECK(quiet.curves[1].points[k].twin.lambda > damage_power.points[k].twin.lambda);
 
+  // Learned, the final fit's DEM suite (kept: no new run) joins the surrogates, which then predict
+  // it nearer than before.
+  const auto points = model.dem_points();
+  model.learn(d.diagnosis.final_fit.values, d.final_run);
+  CHECK(model.dem_points() == points);
+  std::vector<double> learned(d.observations.size());
+  REQUIRE(model.predict(d.observations, d.diagnosis.final_fit.values, learned));
+  double miss_before = 0, miss_after = 0;
+  for (std::size_t i = 0; i < learned.size(); ++i)
+    miss_before += std::pow(d.diagnosis.final_responses[i] - d.dem_final_responses[i], 2),
+        miss_after += std::pow(learned[i] - d.dem_final_responses[i], 2);
+  CHECK(miss_after < miss_before);
+  MESSAGE("the surrogates at the final fit, RMS miss of the DEM: ", std::sqrt(miss_before / static_cast<double>(learned.size())), " MPa, learned ",
+          std::sqrt(miss_after / static_cast<double>(learned.size())));
+
   // The report: the crack table and both pictures beside the diagnosis.
   const auto report = t.model.out / "report";
   std::filesystem::remove_all(report);
@@ -403,6 +428,29 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   MESSAGE("run by the DEM: chi-square ", d.dem.chi2_before, " -> ", d.dem.chi2_after, ", sigma_t ", d.dem_base_responses.front(), " -> ",
           d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
           " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
+
+  // A refinement, forced (any miss is too large): the first pass is the diagnosis above to the bit,
+  // its fit joins the design, and the second pass's fit is run by the DEM in a folder of its own.
+  auto forced = dd;
+  forced.refine_z = 0, forced.refinements = 1;
+  const auto f = diagnose_dem_gbm(lab, forced);
+  REQUIRE(f.refinements.size() == 1);
+  const auto& first = f.refinements.front();
+  CHECK(first.run == "confirm_final");
+  CHECK(first.values == d.diagnosis.final_fit.values);
+  CHECK(first.z == d.final_check.z);
+  CHECK(first.added == d.diagnosis.added);
+  CHECK(f.final_run == "confirm_final_2");
+  CHECK(f.final_check.run == "confirm_final_2");
+  CHECK(f.final_check.values == f.diagnosis.final_fit.values);
+  CHECK(f.final_check.values != first.values);
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "confirm_final_2" / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+  CHECK(f.dem_base_responses == d.dem_base_responses);
+  // The learned point was the DEM's own run of a fit it confirmed: it does not change what is
+  // named (before fits went on past their iteration cap, the damage's stopped there and lost it).
+  CHECK(f.diagnosis.added == d.diagnosis.added);
+  MESSAGE("forced refinement: ", f.diagnosis.added.size(), " added, largest miss ", f.final_check.row, " z = ", f.final_check.z,
+          " (first pass ", first.z, ")");
 }
 
 TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates' final fit") {
@@ -419,4 +467,17 @@ TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates
   CHECK(worse.find("its chi-square is 6.5 against the base's 3.3") != std::string::npos);
   r.dem.chi2_after = 3.0;  // confirmed: the DEM finds the final fit better too
   CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("does not confirm") == std::string::npos);
+  // A refined fit: the pass that missed, and how the final fit fares against the surrogates.
+  DemDiagnosis::Refinement missed;
+  missed.overrides = {"smooth_joint.c_b_Pa=2e6"}, missed.row = "ucs", missed.surrogate_MPa = 17.7, missed.dem_MPa = 12,
+  missed.z = -4.2;
+  r.refinements = {missed};
+  r.final_check = missed, r.final_check.z = 1.5;
+  const auto refined = gbmlab::reports::dem_diagnosis_markdown(r);
+  CHECK(refined.find("**The surrogates were refined 1 time:**") != std::string::npos);
+  CHECK(refined.find("| 1 | `smooth_joint.c_b_Pa=2e6` | none | ucs | 17.7 | 12 | -4.2 |") != std::string::npos);
+  CHECK(refined.find("z = +1.5 in units of their leave-one-out error (within 2 times it: confirmed)") != std::string::npos);
+  r.final_check.z = -3;
+  CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("(beyond 2 times it, after 1 refinements: not confirmed)") != std::string::npos);
+  CHECK(gbmlab::reports::to_json(r)["refinements"][0]["z_surrogate_error"] == -4.2);
 }
