@@ -766,26 +766,24 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   for (std::size_t pass = 0;; ++pass) {
     out.observations = measured_rows;
     std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, serial(def.diagnose));
-    out.final_run = pass == 0 ? "confirm_final" : fmt::format("confirm_final_{}", pass + 1);
+    auto& check = out.final_check;
+    check = {};
+    check.run = pass == 0 ? "confirm_final" : fmt::format("confirm_final_{}", pass + 1);
     out.dem_base_responses.clear(), out.dem_final_responses.clear();
-    out.final_check = {};
     try {
       if (pass == 0) base = model.confirm(given, "confirm_base");
-      const auto final = model.confirm(out.diagnosis.final_fit.values, out.final_run);
+      const auto final = model.confirm(out.diagnosis.final_fit.values, check.run);
       for (const auto& o : out.observations) {
         out.dem_base_responses.push_back(base.at(response_name(o)));
         out.dem_final_responses.push_back(final.at(response_name(o)));
       }
     } catch (const NumericalFailure& e) {  // the diagnosis stands; the report says the run failed
-      out.dem_base_responses.clear(), out.dem_final_responses.clear();
       out.dem_error = e.what();
       break;
     }
     const auto& obs = out.observations;
-    auto& check = out.final_check;
     check.values = out.diagnosis.final_fit.values;
     check.overrides = model.overrides_of(check.values);
-    check.run = out.final_run;
     check.added = out.diagnosis.added;
     const auto loo = model.surrogate_error();
     for (std::size_t i = 0; i < obs.size(); ++i) {

@@ -251,7 +251,6 @@ struct DemDiagnosis {
   std::vector<double> dem_base_responses, dem_final_responses;  // per observation [MPa]
   Gaps dem;
   std::string dem_error;
-  std::string final_run;     // the runs/ folder of the final fit's DEM suite
   // A final fit the surrogates missed (DemDiagnoseDef::refinements), learned before the diagnosis reran.
   struct Refinement {
     std::vector<double> values;                    // the point, in fit coordinates
@@ -263,7 +262,9 @@ struct DemDiagnosis {
     double chi2_surrogate = 0, chi2_dem = 0;       // the fit's generalised chi-square, predicted and run
   };
   std::vector<Refinement> refinements;
-  Refinement final_check;    // the same for the final fit reported (|z| <= refine_z: confirmed, or refinements ran out)
+  // The same for the final fit reported (|z| <= refine_z: confirmed, or refinements ran out); its
+  // run is set even when the DEM could not run it.
+  Refinement final_check;
   double refine_z = 2;
   // How the base and the final model break: their tests at the highest simulated confinement (the
   // UCS without a triaxial row) on the model's first seed. Empty when dem_error is set.

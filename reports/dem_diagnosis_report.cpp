@@ -203,7 +203,7 @@ nlohmann::json to_json(const DemDiagnosis& r) {
                                {"confined_shrink_fraction", r.dem.confined_shrink()},
                                {"chi2_before", r.dem.chi2_before},
                                {"chi2_after", r.dem.chi2_after},
-                               {"run", r.final_run},
+                               {"run", r.final_check.run},
                                {"refine_z", r.refine_z},
                                {"largest_miss", refinement_json(r.final_check)}}
                         : json{{"error", r.dem_error}}},
@@ -294,11 +294,10 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                          "than their leave-one-out error says; the base as given is the better model until DEM points there "
                          "say otherwise.\n\n",
                          g4(r.dem.chi2_after), g4(r.dem.chi2_before), g4(r.surrogate.chi2_after), g4(r.surrogate.chi2_before));
-    out += refinement_markdown(r);
   } else {
     out += fmt::format("\nThe final fit could not be run by the DEM: {}\n\n", r.dem_error);
-    out += refinement_markdown(r);
   }
+  out += refinement_markdown(r);
   out += "## Where the base simulation disagrees (z = (simulation - data) / sigma)\n\n";
   for (const auto& g : d.base_where.groups)
     out += fmt::format("- {}: n = {}, mean z = {:+.2f}, {} beyond |z| > 2\n", g.group, g.n, g.mean_z, g.beyond_noise);

@@ -289,14 +289,14 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   REQUIRE(d.dem_final_responses.size() == d.observations.size());
   // The base as given is the null design's first point, not run again; the final fit is run.
   CHECK(!std::filesystem::exists(t.model.out / "runs" / "confirm_base"));
-  CHECK(std::filesystem::exists(t.model.out / "runs" / d.final_run / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
+  CHECK(std::filesystem::exists(t.model.out / "runs" / d.final_check.run / "evaluations" / "e000" / "seed2" / "ucs" / "summary.json"));
   // The final fit reported is the DEM's within twice the surrogates' error on every row, or the
   // refinements ran out; each refinement was a fit the surrogates missed by more, and it ran again.
   CHECK((std::abs(d.final_check.z) <= 2 || d.refinements.size() == dd.refinements));
-  CHECK(d.final_run == (d.refinements.empty() ? "confirm_final" : fmt::format("confirm_final_{}", d.refinements.size() + 1)));
+  CHECK(d.final_check.run == (d.refinements.empty() ? "confirm_final" : fmt::format("confirm_final_{}", d.refinements.size() + 1)));
   for (const auto& f : d.refinements) {
     CHECK(std::abs(f.z) > 2);
-    CHECK(f.run != d.final_run);
+    CHECK(f.run != d.final_check.run);
   }
   MESSAGE("refinements ", d.refinements.size(), "; the final fit's largest miss ", d.final_check.row, " z = ", d.final_check.z);
   CHECK(d.dem_base_responses.front() == approx(model.confirm(fitting::given_parameters(model), "unused").at("sigma_t_MPa")));
@@ -347,7 +347,7 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   const auto &base_cracks = d.crack_runs[0], &final_cracks = d.crack_runs[1];
   CHECK(base_cracks.label == "base");
   CHECK(base_cracks.value_MPa == strength_of("null"));
-  CHECK(final_cracks.value_MPa == strength_of(d.final_run));
+  CHECK(final_cracks.value_MPa == strength_of(d.final_check.run));
   for (const auto& c : d.crack_runs) {
     CHECK(c.response == "sigma1_MPa@10");
     CHECK(c.test == "biaxial_10MPa");
@@ -393,7 +393,7 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   // Learned, the final fit's DEM suite (kept: no new run) joins the surrogates, which then predict
   // it nearer than before.
   const auto points = model.dem_points();
-  model.learn(d.diagnosis.final_fit.values, d.final_run);
+  model.learn(d.diagnosis.final_fit.values, d.final_check.run);
   CHECK(model.dem_points() == points);
   std::vector<double> learned(d.observations.size());
   REQUIRE(model.predict(d.observations, d.diagnosis.final_fit.values, learned));
@@ -440,7 +440,6 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(first.values == d.diagnosis.final_fit.values);
   CHECK(first.z == d.final_check.z);
   CHECK(first.added == d.diagnosis.added);
-  CHECK(f.final_run == "confirm_final_2");
   CHECK(f.final_check.run == "confirm_final_2");
   CHECK(f.final_check.values == f.diagnosis.final_fit.values);
   CHECK(f.final_check.values != first.values);
