@@ -1,6 +1,7 @@
 #include "reports/dem_diagnosis_report.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -136,6 +137,17 @@ nlohmann::json refinement_json(const DemDiagnosis::Refinement& f) {
           {"chi2_surrogate", f.chi2_surrogate}, {"chi2_dem", f.chi2_dem}};
 }
 
+// KEY=VALUE with a number shown to 6 digits (the override applied keeps every digit; the JSON has it).
+std::string readable_override(const std::string& o) {
+  const auto eq = o.find('=');
+  if (eq == std::string::npos) return o;
+  const std::string value = o.substr(eq + 1);
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size()) return o;
+  return fmt::format("{}={:.6g}", o.substr(0, eq), v);
+}
+
 // A final fit the surrogates missed, learned before the diagnosis reran, and how the reported one fares.
 std::string refinement_markdown(const DemDiagnosis& r) {
   std::string out;
@@ -148,7 +160,9 @@ std::string refinement_markdown(const DemDiagnosis& r) {
                        r.refinements.size(), r.refinements.size() == 1 ? "" : "s", g4(r.refine_z));
     for (std::size_t k = 0; k < r.refinements.size(); ++k) {
       const auto& f = r.refinements[k];
-      out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {:+.1f} | {} | {} |\n", k + 1, fmt::join(f.overrides, " "),
+      std::vector<std::string> shown;
+      for (const auto& o : f.overrides) shown.push_back(readable_override(o));
+      out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {:+.1f} | {} | {} |\n", k + 1, fmt::join(shown, " "),
                          f.added.empty() ? "none" : fmt::format("{}", fmt::join(f.added, ", ")), f.row, g4(f.surrogate_MPa),
                          g4(f.dem_MPa), f.z, g4(f.chi2_surrogate), g4(f.chi2_dem));
     }

@@ -468,15 +468,17 @@ TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates
   CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("does not confirm") == std::string::npos);
   // A refined fit: the pass that missed, and how the final fit fares against the surrogates.
   DemDiagnosis::Refinement missed;
-  missed.overrides = {"smooth_joint.c_b_Pa=2e6"}, missed.row = "ucs", missed.surrogate_MPa = 17.7, missed.dem_MPa = 12,
+  // The point as applied (every digit), shown to 6 digits; a text value as it is.
+  missed.overrides = {"smooth_joint.c_b_Pa=2000000.0000000002", "grains.split=\"area\""}, missed.row = "ucs", missed.surrogate_MPa = 17.7, missed.dem_MPa = 12,
   missed.z = -4.2;
   r.refinements = {missed};
   r.final_check = missed, r.final_check.z = 1.5;
   const auto refined = gbmlab::reports::dem_diagnosis_markdown(r);
   CHECK(refined.find("**The surrogates were refined 1 time:**") != std::string::npos);
-  CHECK(refined.find("| 1 | `smooth_joint.c_b_Pa=2e6` | none | ucs | 17.7 | 12 | -4.2 |") != std::string::npos);
+  CHECK(refined.find("| 1 | `smooth_joint.c_b_Pa=2e+06 grains.split=\"area\"` | none | ucs | 17.7 | 12 | -4.2 |") != std::string::npos);
   CHECK(refined.find("z = +1.5 in units of their leave-one-out error (within 2 times it: confirmed)") != std::string::npos);
   r.final_check.z = -3;
   CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("(beyond 2 times it, after 1 refinements: not confirmed)") != std::string::npos);
   CHECK(gbmlab::reports::to_json(r)["refinements"][0]["z_surrogate_error"] == -4.2);
+  CHECK(gbmlab::reports::to_json(r)["refinements"][0]["overrides"][0] == "smooth_joint.c_b_Pa=2000000.0000000002");
 }
