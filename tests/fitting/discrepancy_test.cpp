@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "fitting/discrepancy.hpp"
+#include "tests/fitting/flat_base.hpp"
 
 using namespace gbmlab::fitting;
 
@@ -51,26 +52,7 @@ std::vector<Observation> data(double c, double d, double x0, unsigned seed, doub
 
 }  // namespace
 
-// y = 1 + 2 x + max(a, 0) + c x^2: flat in a below 0. Without other starts the null keeps a
-// where it is given.
-class FlatBase : public DiscrepancyModel {
-public:
-  FlatBase(double a, bool other_starts) : a_(a), other_starts_(other_starts) {}
-  std::string name() const override { return "flat base"; }
-  std::vector<Parameter> base_parameters() const override { return {{"a", a_, -2.0, 2.0}}; }
-  std::vector<std::vector<double>> base_starts() const override {
-    return other_starts_ ? DiscrepancyModel::base_starts() : std::vector<std::vector<double>>{};
-  }
-  std::vector<Effect> effects() const override { return {{"bend", "curvature", {{"c", 0.0, -5, 5, {0.5, -0.5}}}}}; }
-  bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
-    for (std::size_t k = 0; k < obs.size(); ++k) out[k] = 1 + 2 * obs[k].x + std::max(p[0], 0.0) + p[1] * obs[k].x * obs[k].x;
-    return true;
-  }
-
-private:
-  double a_;
-  bool other_starts_;
-};
+using gbmlab::testing::FlatBase;
 
 TEST_CASE("discrepancy: the null fit starts from the model's other starts where the given base stops short") {
   auto obs = data(0, 0, 5, 3);

@@ -13,6 +13,7 @@
 
 #include "common/error.hpp"
 #include "fitting/power.hpp"
+#include "tests/fitting/flat_base.hpp"
 
 using namespace gbmlab::fitting;
 
@@ -185,20 +186,8 @@ TEST_CASE("power: curves grow with the effect, as its square for an effect linea
   CHECK(std::isnan(fine.value_for(0.99999999)));
 }
 
-// y = 1 + 2 x + max(a, 0): flat in a below 0, where it starts (a = -1), with the bend as the effect.
-class FlatStart : public DiscrepancyModel {
-public:
-  std::string name() const override { return "flat start"; }
-  std::vector<Parameter> base_parameters() const override { return {{"a", -1.0, -2.0, 2.0}}; }
-  std::vector<Effect> effects() const override { return {{"bend", "curvature", {{"c", 0.0, -0.5, 0.5, {0.05, -0.05}}}}}; }
-  bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
-    for (std::size_t k = 0; k < obs.size(); ++k) out[k] = 1 + 2 * obs[k].x + std::max(p[0], 0.0) + p[1] * obs[k].x * obs[k].x;
-    return true;
-  }
-};
-
 TEST_CASE("power: the twin's null is fitted from several starts, not only where a flat base begins") {
-  const FlatStart model;
+  const gbmlab::testing::FlatBase model(-1, true, 0.5);  // starts at a = -1, the bend as the effect
   const auto obs = rows(0, nullptr);
   const double c = 0.005;
   const auto twin = noise_free_twin(model, obs, std::vector<double>{-1.0, c}, "bend");
