@@ -1,0 +1,41 @@
+"""The step-4 variants against the lab (scripts/dem_step4.sh): every test in rows.csv, and per variant
+the mean over seeds of each row, its gap to the lab, the RMS gap over sigma3 > 0.08 UCS and the UCS
+and sigma_t against the lab's in table.md."""
+import csv, json, math, os, statistics, sys
+
+runs, lab_csv, report = sys.argv[1], sys.argv[2], sys.argv[3]
+variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 75 deg (the paper's fix)",
+            "friction75_cb3": "phi_b 75 deg, c_b 10.6 -> 3 MPa", "patton40": "Patton: phi_r 35 + i 40 deg"}
+lab = {}
+for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
+    key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
+    lab[key] = -float(r["sigma3_MPa"]) if r["test"] == "tension" else float(r["sigma1_MPa"])
+tests = ["tension", "ucs", "biaxial_3.5MPa", "biaxial_10MPa", "biaxial_35MPa"]
+sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 10.0, "biaxial_35MPa": 35.0}
+rows, means = [], {}
+for v in variants:
+    for seed in sorted(d for d in os.listdir(f"{runs}/{v}") if d.startswith("seed")):
+        for t in tests:
+            j = json.load(open(f"{runs}/{v}/{seed}/{t}/summary.json"))
+            value = j["peak_strength_MPa"] if t == "tension" else j["sigma1_MPa"]
+            rows.append(dict(variant=v, seed=seed[4:], test=t, value_MPa=value, lab_MPa=lab[t],
+                             peak_confirmed=str(j["peak_confirmed"]).lower(), steps=j["steps"], wall_time_s=round(j["wall_time_s"], 1)))
+            means.setdefault(v, {}).setdefault(t, []).append(value)
+os.makedirs(report, exist_ok=True)
+with open(f"{report}/rows.csv", "w", newline="") as fh:
+    w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+    w.writeheader()
+    w.writerows(rows)
+confined = [t for t in tests if sigma3[t] is not None and sigma3[t] > 0.08 * lab["ucs"]]
+rms = lambda v: math.sqrt(statistics.mean((statistics.mean(means[v][t]) - lab[t]) ** 2 for t in confined))
+with open(f"{report}/table.md", "w") as fh:
+    fh.write("| variant | sigma_t (MPa) | UCS (MPa) | " + " | ".join(f"sigma1 at {sigma3[t]:g} MPa" for t in confined) +
+             " | RMS gap, sigma3 > 0.08 UCS (MPa) | gap shrink |\n")
+    fh.write("|---|---:|---:|" + "---:|" * len(confined) + "---:|---:|\n")
+    fh.write(f"| lab | {lab['tension']:.3f} | {lab['ucs']:.1f} | " + " | ".join(f"{lab[t]:.1f}" for t in confined) + " | | |\n")
+    for v, text in variants.items():
+        m = {t: statistics.mean(means[v][t]) for t in tests}
+        cell = lambda t, d: f"{m[t]:.{d}f} ({100 * (m[t] / lab[t] - 1):+.0f} %)"
+        fh.write(f"| {text} | {cell('tension', 3)} | {cell('ucs', 1)} | " + " | ".join(cell(t, 1) for t in confined) +
+                 f" | {rms(v):.1f} | {100 * (1 - rms(v) / rms('base')):+.0f} % |\n")
+    fh.write(f"\nMeans over {len(means['base']['ucs'])} seeds; every test in rows.csv.\n")
