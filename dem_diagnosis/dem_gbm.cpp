@@ -826,7 +826,6 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   }
   const auto& null_values = out.diagnosis.rounds.front().null_fit.values;
   try {  // an add-on: the diagnosis stands without it
-    const auto measured_rows = dem_observations(measured, def.max_confinements);
     for (const auto nd : power_designs(def.model.seeds)) {
       auto rows = measured_rows;
       set_noise(model, rows, out.noise_scale_MPa, nd);
