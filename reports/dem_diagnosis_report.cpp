@@ -1,7 +1,6 @@
 #include "reports/dem_diagnosis_report.hpp"
 
 #include <cmath>
-#include <cstdlib>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -141,11 +140,8 @@ nlohmann::json refinement_json(const DemDiagnosis::Refinement& f) {
 std::string readable_override(const std::string& o) {
   const auto eq = o.find('=');
   if (eq == std::string::npos) return o;
-  const std::string value = o.substr(eq + 1);
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || end != value.c_str() + value.size()) return o;
-  return fmt::format("{}={:.6g}", o.substr(0, eq), v);
+  const auto v = parse_finite(std::string_view(o).substr(eq + 1));
+  return v ? fmt::format("{}={:.6g}", o.substr(0, eq), *v) : o;
 }
 
 // A final fit the surrogates missed, learned before the diagnosis reran, and how the reported one fares.
