@@ -31,6 +31,7 @@ public:
         throw_input_error(file, node.source().begin.line, name + "." + std::string(key.str()), "unknown key");
   }
 
+  bool has(const std::string& key) const { return bool((*t_)[key]); }
   double number(const std::string& key, std::optional<double> fallback = std::nullopt) const {
     const auto node = (*t_)[key];
     if (!node) {
@@ -185,15 +186,18 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
           {{"E_bar", "E_bar_Pa"}, {"kratio_bar", "kratio_bar"}, {"sigma_c", "sigma_c_Pa"}, {"c", "c_Pa"}});
 
   const Table j(root, "smooth_joint", label,
-                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "bond_shear", "roughness", "damage_fraction"});
+                {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "mu", "bond_shear", "roughness",
+                 "damage_fraction"});
   m.joint.stiffness_factor = j.positive("stiffness_factor");
   m.joint.sigma_b = j.pascals("sigma_b_Pa", 0, 1e11);
   m.joint.cohesion = j.pascals("c_b_Pa", 0, 1e11);
   m.joint.phi_b_deg = j.number("phi_b_deg");
   m.joint.psi_deg = j.number("psi_deg", 0.0);
+  if (j.has("mu")) m.joint.mu = j.number("mu");
   if (m.joint.sigma_b < 0 || m.joint.cohesion < 0) j.fail("sigma_b_Pa", 0, "strengths must not be negative");
   if (!(m.joint.phi_b_deg >= 0 && m.joint.phi_b_deg < 90)) j.fail("phi_b_deg", 0, "must lie in [0, 90)");
   j.check([&] { require_range(m.joint.psi_deg, 0, 89.999, "psi_deg"); }, {});
+  if (m.joint.mu && !(*m.joint.mu >= 0 && *m.joint.mu <= 10)) j.fail("mu", 0, "must lie in [0, 10]");
   const auto shear = j.text("bond_shear", "coulomb");
   if (shear != "coulomb" && shear != "constant") j.fail("bond_shear", 0, "must be \"coulomb\" or \"constant\"");
   m.joint.coulomb_bond = shear == "coulomb";
@@ -207,6 +211,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
     d.sigma_T = r.number("sigma_T_Pa", d.sigma_T);
     d.u_c = r.number("u_c_m", 0.0);
     if (m.joint.psi_deg != 0) j.fail("psi_deg", 0, "rough grain boundaries dilate by their i_deg; leave psi_deg out");
+    if (m.joint.mu) j.fail("mu", 0, "rough grain boundaries slide at phi_r_deg + i_deg; give phi_r_deg, not mu");
     try {
       validate(d);
     } catch (const InputError& e) {
@@ -268,7 +273,7 @@ JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, doub
   d.sigma_b = m.joint.sigma_b;
   d.cohesion = m.joint.cohesion;
   d.phi_b_deg = m.joint.coulomb_bond ? m.joint.phi_b_deg : 0.0;
-  d.mu = std::tan(rad(m.joint.phi_b_deg));  // sliding friction: Bahrani et al.'s one grain-boundary angle
+  d.mu = m.joint.mu.value_or(std::tan(rad(m.joint.phi_b_deg)));  // default: Bahrani et al.'s one angle
   d.psi_deg = m.joint.psi_deg;
   d.lambda = m.bond.lambda;
   return d;

@@ -16,7 +16,10 @@ struct JointMaterial {
   double stiffness_factor = 1;  // x inherited (k_n/A + k_pb) [-]
   double sigma_b = 0;           // [Pa]
   double cohesion = 0;          // [Pa]
-  double phi_b_deg = 0;         // bond friction angle, also the sliding friction tan(phi_b) [deg]
+  double phi_b_deg = 0;         // bond friction angle, also the sliding friction tan(phi_b) unless mu is given [deg]
+  // Sliding friction of unbonded boundaries (PFC's sj_fric), when it differs from tan(phi_b): the
+  // bonded strength's angle and the residual sliding are then two properties [-].
+  std::optional<double> mu;
   double psi_deg = 0;           // dilation [deg]
   bool coulomb_bond = true;     // bonded shear strength C_b + sigma tan(phi_b); false: C_b alone (PFC 4 sj_sstrength)
   // Rough boundaries (Patton with wear): once unbonded they slide at phi_r + i instead of phi_b

@@ -267,9 +267,9 @@ height_m = 0.05
   CHECK_FALSE(area.split_by_number);
   CHECK(area.joint.phi_b_deg == 55.0);
   CHECK(area.file == "m.toml [grains.split=\"area\", smooth_joint.phi_b_deg=55]");
-  auto bad = [&](const std::string& o) {
+  auto bad = [&](const auto&... o) {  // the message of the first check these overrides fail
     try {
-      parse_material(good, "m.toml", {o});
+      parse_material(good, "m.toml", {std::string(o)...});
     } catch (const gbmlab::InputError& e) {
       return std::string(e.what());
     }
@@ -281,6 +281,15 @@ height_m = 0.05
   CHECK(bad("grain.split=\"area\"").find("no table [grain]") != std::string::npos);
   CHECK(bad("phi_b_deg").find("expected TABLE.KEY=VALUE") != std::string::npos);
 
+  // The sliding friction is tan(phi_b) (Bahrani et al.'s one angle) unless smooth_joint.mu is given.
+  CHECK(grain_boundary_joint(parse_material(good, "m.toml"), 1e-3, 1e-3, 1, 0, 1).mu == approx(std::tan(35 * M_PI / 180)));
+  const auto split = parse_material(good, "m.toml", {"smooth_joint.phi_b_deg=75", "smooth_joint.mu=0.7"});
+  const auto split_joint = grain_boundary_joint(split, 1e-3, 1e-3, 1, 0, 1);
+  CHECK(split_joint.phi_b_deg == 75.0);
+  CHECK(split_joint.mu == 0.7);
+  CHECK(bad("smooth_joint.mu=-0.1") == "m.toml: smooth_joint.mu: must lie in [0, 10]");
+  CHECK(parse_material(good, "m.toml", {"smooth_joint.mu=0.7"}).joint.mu == 0.7);
+
   // Rough grain boundaries: a nested key switches them on; phi_r defaults to the joint's phi_b.
   const auto rough = parse_material(good, "m.toml", {"smooth_joint.roughness.i_deg=40"});
   REQUIRE(rough.joint.roughness);
@@ -291,6 +300,8 @@ height_m = 0.05
         "m.toml: smooth_joint.roughness.sigma_T_Pa: must be positive (or absent: never sheared through), got -1");
   CHECK(bad("smooth_joint.roughness={i_deg=40, wear=1}") == "m.toml: smooth_joint.roughness.wear: unknown key");
   CHECK(bad("smooth_joint.roughness={phi_r_deg=35}").find("smooth_joint.roughness.i_deg: missing") != std::string::npos);
+  CHECK(bad("smooth_joint.mu=0.7", "smooth_joint.roughness.i_deg=40")
+            .find("smooth_joint.mu: rough grain boundaries slide at phi_r_deg + i_deg") != std::string::npos);
 }
 
 TEST_CASE("materials: with roughness every grain boundary is a rough joint with the material's bond") {
