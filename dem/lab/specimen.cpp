@@ -112,7 +112,10 @@ World build_world(const Specimen& s, const MaterialDef& m) {
   for (const auto& b : s.bonds) {
     if (b.boundary) {
       auto joint = grain_boundary_joint(m, s.r[b.i], s.r[b.j], w.def.thickness, b.nx, b.ny);
-      if (m.joint.damage_fraction > 0 && pair_draw(s.def.seed, b.i, b.j, 1) < m.joint.damage_fraction) joint.bonded = false;
+      if (m.joint.damage_fraction > 0 && pair_draw(s.def.seed, b.i, b.j, 1) < m.joint.damage_fraction) {
+        joint.bonded = false;
+        joint.aperture = m.joint.aperture;
+      }
       if (m.joint.roughness) {
         joint.mu.reset();  // the roughness sets the sliding
         add_contact<RoughJoint>(w, b.i, b.j, {joint, *m.joint.roughness});

@@ -411,6 +411,16 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
   const double share = static_cast<double>(unbonded) / static_cast<double>(joints.size());
   CHECK(share == approx(0.3).epsilon(0.2));  // binomial scatter of a few hundred joints
   CHECK(build_world(small_specimen(), damaged).contacts.bond == w.contacts.bond);  // the same bonds each time (CRN)
+  // With an aperture the damaged boundaries, and only they, start open by it.
+  const auto open = build_world(small_specimen(), load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml",
+                                                                {"smooth_joint.damage_fraction=0.3", "smooth_joint.aperture_m=2e-6"}));
+  REQUIRE(open.contacts.bond == w.contacts.bond);
+  const auto& gaps = open.contacts.of<SmoothJoint>();
+  std::size_t opened = 0;
+  for (std::size_t r = 0; r < gaps.size(); ++r) opened += gaps.gap[r] == 2e-6 && open.contacts.bond[gaps.contact[r]] == BondState::none;
+  CHECK(opened == unbonded);
+  CHECK_THROWS_WITH_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.aperture_m=2e-6"}),
+                       doctest::Contains("smooth_joint.aperture_m: is the opening of the damaged boundaries"), gbmlab::InputError);
 
   const auto weibull = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=3"});
   const auto v = build_world(small_specimen(), weibull);

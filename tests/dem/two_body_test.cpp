@@ -114,7 +114,7 @@ TEST_CASE("parallel bond: sheared under compression it breaks at c + (Fn/A) tan(
 namespace {
 // A smooth joint with a horizontal plane between two disks whose centre line is 30 degrees off
 // the joint normal.
-World inclined_pair(double psi_deg, bool bonded) {
+World inclined_pair(double psi_deg, bool bonded, double aperture = 0) {
   const double R = 1e-3, d = 2 * R;
   World w;
   add_particle(w, 0, 0, R, kDensity);
@@ -126,6 +126,7 @@ World inclined_pair(double psi_deg, bool bonded) {
   j.mu = 0.5;
   j.psi_deg = psi_deg;
   j.bonded = bonded;
+  j.aperture = aperture;
   add_contact<SmoothJoint>(w, 0, 1, j);
   fix_particle(w, 0);
   return w;
@@ -167,6 +168,20 @@ TEST_CASE("smooth joint: with dilation the normal force rises by Kn tan(psi) per
   const double Kn = w.contacts.of<SmoothJoint>().Kn[0], Ks = w.contacts.of<SmoothJoint>().Ks[0], t = std::tan(psi * M_PI / 180);
   CHECK(rate == approx(Kn * t / (1 + 0.5 * Kn * t / Ks)).epsilon(1e-6));
   CHECK(std::abs(w.contacts.Fs[0]) == approx(0.5 * w.contacts.Fn[0]).epsilon(1e-3));
+}
+
+TEST_CASE("smooth joint: an unbonded joint with an aperture carries nothing until closed by it, then Kn per unit closure") {
+  const double g0 = 2e-7;
+  auto w = inclined_pair(0, false, g0);
+  const double y_start = w.particles.y[1];
+  drive(w, 0, -1e-3, 0.9 * g0);  // close 90 % of the aperture along -n_j
+  CHECK(w.contacts.Fn[0] == 0.0);
+  CHECK(w.contacts.of<SmoothJoint>().gap[0] == approx(g0 - (y_start - w.particles.y[1])).epsilon(1e-9));
+  drive(w, 0, -1e-3, 0.2 * g0);  // and 10 % beyond it
+  const double closed = y_start - w.particles.y[1];
+  REQUIRE(closed > g0);
+  CHECK(w.contacts.Fn[0] == approx(w.contacts.of<SmoothJoint>().Kn[0] * (closed - g0)).epsilon(1e-9));
+  CHECK_THROWS_WITH_AS(inclined_pair(0, true, g0), doctest::Contains("only an unbonded one has an aperture"), gbmlab::InputError);
 }
 
 TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear at (C_b + sigma tan phi_b) A") {

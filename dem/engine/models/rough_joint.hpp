@@ -116,6 +116,7 @@ struct RoughJoint {
     const auto g = joint_geometry(d.joint, pair);
     t.nx[r] = g.nx, t.ny[r] = g.ny, t.A[r] = g.A, t.Kn[r] = g.Kn, t.Ks[r] = g.Ks;
     t.prop[r] = t.intern(rough_props(d.joint, d.roughness));
+    t.gap[r] = d.joint.aperture;
   }
 
   static void forces(ForcePass& f, Table& t) {

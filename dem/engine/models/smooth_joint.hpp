@@ -143,6 +143,9 @@ struct JointDef {
   double psi_deg = 0;      // [deg] dilation
   double lambda = 1;       // radius multiplier [-]
   bool bonded = true;
+  // [m] an unbonded joint's initial opening: it carries nothing until closed by this much (a
+  // boundary the heating left open).
+  double aperture = 0;
 };
 
 // What a grain-boundary joint inherits its stiffness from (Bahrani et al. 3.4): the linear contact
@@ -177,6 +180,8 @@ inline void validate(const JointDef& d) {
   require_range(d.psi_deg, 0, 89.999, "psi_deg");
   require_positive(d.lambda, "lambda");
   if (d.mu) require_non_negative(*d.mu, "mu");
+  require_non_negative(d.aperture, "aperture");
+  if (d.bonded && d.aperture > 0) throw_input_error("", 0, "aperture", "a bonded joint is closed; only an unbonded one has an aperture");
 }
 
 // The columns every joint model has: its plane, its stiffness and its opening.
@@ -236,6 +241,7 @@ struct SmoothJoint {
     t.nx[r] = g.nx, t.ny[r] = g.ny, t.A[r] = g.A, t.Kn[r] = g.Kn, t.Ks[r] = g.Ks;
     const double tan_phi_b = std::tan(rad(d.phi_b_deg));
     t.prop[r] = t.intern({d.sigma_b, d.cohesion, tan_phi_b, d.mu.value_or(tan_phi_b), std::tan(rad(d.psi_deg))});
+    t.gap[r] = d.aperture;
   }
 
   static void forces(ForcePass& f, Table& t) {
