@@ -123,7 +123,8 @@ LinearDef linear_def(const Fields& f, bool incremental_default) {
 
 // The keys each contact model takes besides i, j and model.
 const std::map<std::string, std::set<std::string>>& model_keys() {
-  static const std::set<std::string> joint{"normal", "kn", "ks", "inherit", "sigma_b", "c_b", "phi_b_deg", "lambda", "bonded"};
+  static const std::set<std::string> joint{"normal", "kn", "ks", "inherit", "sigma_b", "c_b", "phi_b_deg", "lambda", "bonded",
+                                          "aperture"};
   static const std::map<std::string, std::set<std::string>> keys = [] {
     std::map<std::string, std::set<std::string>> k;
     k["linear"] = kLinearKeys;
@@ -163,6 +164,7 @@ JointDef joint_def(const Fields& f, const json& j, const Scene& s, std::uint32_t
   d.cohesion = f.number("c_b", 0.0);
   d.phi_b_deg = f.number("phi_b_deg", 0.0);
   d.bonded = f.boolean("bonded", true);
+  d.aperture = f.number("aperture", 0.0);
   return d;
 }
 

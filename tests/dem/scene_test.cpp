@@ -46,6 +46,8 @@ TEST_CASE("scene: bad scenes are refused with the field's path") {
         "s.json: contacts[0].c: missing (required)");
   CHECK(error_of(R"({"steps": 10, )" + kTwo + R"(, "contacts": [{"i": 0, "j": 1, "model": "smooth_joint", "normal": [0, 0], "kn": 1e12, "ks": 1e12}]})") ==
         "s.json: contacts[0].normal: the joint normal must not be zero");
+  CHECK(error_of(R"({"steps": 10, )" + kTwo + R"(, "contacts": [{"i": 0, "j": 1, "model": "smooth_joint", "normal": [0, 1], "kn": 1e12, "ks": 1e12, "aperture": 1e-6}]})") ==
+        "s.json: contacts[0].aperture: a bonded joint is closed; only an unbonded one has an aperture");
   CHECK(error_of(R"({"steps": 10, "new_contacts": {"E_c": 60e9}, "dt_s": 1.0, )" + kTwo + "}")
             .find("s.json: dt_s: 1 s exceeds the critical timestep") == 0);
   CHECK(error_of("{\"steps\": 10,\n \"particles\": [\n}").find("s.json:3: invalid JSON") == 0);
@@ -65,6 +67,13 @@ TEST_CASE("scene: inherited smooth-joint stiffness follows k_bar = factor (k_n/A
   CHECK(joints.Kn[0] == approx(7.2e10).epsilon(1e-12));
   CHECK(joints.Ks[0] == approx(2.88e10).epsilon(1e-12));
   CHECK(joints.props[joints.prop[0]].mu == approx(0.70020753820970977));  // mu defaults to tan(35 deg)
+}
+
+TEST_CASE("scene: an unbonded joint's aperture is its opening at the start") {
+  const auto s = parse_scene(R"({"steps": 1, )" + kTwo + R"(, "contacts": [{"i": 0, "j": 1, "model": "smooth_joint",
+      "normal": [1, 0], "kn": 1e12, "ks": 1e12, "bonded": false, "aperture": 3e-6}]})",
+                             "s.json");
+  CHECK(s.world.contacts.of<SmoothJoint>().gap[0] == 3e-6);
 }
 
 TEST_CASE("scene: a run writes the four outputs with their columns, and refuses to overwrite them") {
