@@ -68,7 +68,8 @@ bool confined(const fitting::Observation& o, double threshold_MPa) { return o.gr
 }  // namespace
 
 std::vector<std::string> effect_names() {
-  return {"boundary_roughness", "boundary_friction", "boundary_damage", "grain_size", "grain_heterogeneity"};
+  return {"boundary_roughness", "boundary_friction", "boundary_damage", "boundary_opening", "grain_size",
+          "grain_heterogeneity"};
 }
 
 std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<std::string>& overrides,
@@ -78,11 +79,14 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
   for (const auto& n : names)
     if (std::find(all.begin(), all.end(), n) == all.end())
       throw_input_error("", 0, "--effects", "'{}' is not in the dem-gbm catalogue ({})", n, fmt::join(all, ", "));
-  // By default every effect but grain_size: its points cannot share specimens (new grains at every
-  // point), so its surrogate follows the packings' scatter and names itself on data with no
-  // effect (2 of 5 such trials, reports/dem_diagnosis/trials/); it is tried when asked for.
+  // By default every effect but grain_size and boundary_opening, which are tried when asked for.
+  // grain_size's points cannot share specimens (new grains at every point), so its surrogate
+  // follows the packings' scatter and names itself on data with no effect (2 of 5 such trials,
+  // reports/dem_diagnosis/trials/). boundary_opening at a zero aperture is boundary_damage: by
+  // default the two would split the damage trials' namings between them.
   const auto wanted = [&](const std::string& n) {
-    return names.empty() ? n != "grain_size" : std::find(names.begin(), names.end(), n) != names.end();
+    return names.empty() ? n != "grain_size" && n != "boundary_opening"
+                         : std::find(names.begin(), names.end(), n) != names.end();
   };
   auto refuse = [&](const std::string& effect, const std::string& why) {
     throw_input_error(m.file, 0, "--effects", "{} cannot apply to this material: {}", effect, why);
@@ -115,6 +119,15 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    "a fraction of the grain boundaries carries no bond from the start: the specimen is weaker in "
                    "tension and unconfined, less so once confinement closes the broken boundaries",
                    {{key("smooth_joint.damage_fraction", 0, 0.8), "damage_fraction", "-", 0}}});
+  }
+  if (wanted("boundary_opening")) {
+    if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
+      refuse("boundary_opening", "smooth_joint.damage_fraction or aperture_m is set already");
+    out.push_back({"boundary_opening", "grain boundaries the heating left broken and open (an aperture to close)",
+                   "a fraction of the grain boundaries starts unbonded and open: they carry nothing until closed, so "
+                   "the specimen is soft and weak unconfined, while confinement closes them and their friction acts",
+                   {{key("smooth_joint.damage_fraction", 0, 0.8), "open_fraction", "-", 0},
+                    {key("smooth_joint.aperture_m", 0, 4e-6), "aperture_m", "m", 0}}});
   }
   if (wanted("grain_size")) {
     if (m.grain_diameters.size() != 2) refuse("grain_size", "it needs exactly two grain diameters");

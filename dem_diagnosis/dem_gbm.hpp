@@ -41,6 +41,9 @@
 //                        i_deg (0), sigma_T_Pa (1e9, never sheared at these stresses)
 //   boundary_friction    the paper's fix: an apparent friction angle phi_b above the base (base)
 //   boundary_damage      grain boundaries unbonded before the test (heating damage): fraction (0)
+//   boundary_opening     boundaries the heating left unbonded and open: their fraction (0) and
+//                        aperture_m (0, up to 4 um); they carry load only once closed; not a
+//                        default candidate: at a zero aperture it is boundary_damage
 //   grain_size           the number fraction of the smaller grains (the base's); not a default
 //                        candidate: its points cannot share specimens (new grains at each)
 //   grain_heterogeneity  intra-grain bond strengths x Weibull factors of mean 1: their coefficient
@@ -78,9 +81,10 @@ struct DemEffect {
 
 std::vector<std::string> effect_names();
 
-// The catalogue for a material, restricted to `names` (empty: every effect but grain_size). InputError for a
-// name not in the catalogue or an effect the material cannot take (rough boundaries already, one
-// grain size, heterogeneous bonds already, a friction with no room above it).
+// The catalogue for a material, restricted to `names` (empty: every effect but grain_size and
+// boundary_opening). InputError for a name not in the catalogue or an effect the material cannot
+// take (rough boundaries already, one grain size, heterogeneous bonds already, a friction with no
+// room above it, damaged boundaries already).
 std::vector<DemEffect> dem_effects(const std::filesystem::path& material, const std::vector<std::string>& overrides,
                                    const std::vector<std::string>& names);
 

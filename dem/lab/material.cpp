@@ -205,8 +205,6 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   if (!(m.joint.damage_fraction >= 0 && m.joint.damage_fraction < 1)) j.fail("damage_fraction", "must lie in [0, 1)");
   m.joint.aperture = j.number("aperture_m", 0.0);
   if (!(m.joint.aperture >= 0 && m.joint.aperture <= 1e-4)) j.fail("aperture_m", "must lie in [0, 1e-4] m");
-  if (m.joint.aperture > 0 && m.joint.damage_fraction == 0)
-    j.fail("aperture_m", "is the opening of the damaged boundaries; set damage_fraction too");
   if (const auto* rough = j.subtable("roughness")) {  // rough grain boundaries (dem/engine/models/rough_joint.hpp)
     const Table r(rough, "smooth_joint.roughness", label, {"phi_r_deg", "i_deg", "sigma_T_Pa", "u_c_m"});
     RoughnessDef d;

@@ -26,8 +26,9 @@ struct JointMaterial {
   // (smooth_joint.roughness = { phi_r_deg (default phi_b_deg), i_deg, sigma_T_Pa, u_c_m }).
   std::optional<RoughnessDef> roughness;
   double damage_fraction = 0;   // grain boundaries left unbonded before the test (heating damage) [-]
-  // Their initial opening: a damaged boundary carries nothing until closed by it, so the specimen is
-  // soft until the load (or the confinement) has closed the cracks the heating opened [m].
+  // Their initial opening (none is open when damage_fraction is 0): a damaged boundary carries
+  // nothing until closed by it, so the specimen is soft until the load (or the confinement) has
+  // closed the cracks the heating opened [m].
   double aperture = 0;
 };
 

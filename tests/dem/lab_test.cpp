@@ -4,6 +4,7 @@
 
 #include "tests/approx.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -419,8 +420,13 @@ TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unb
   std::size_t opened = 0;
   for (std::size_t r = 0; r < gaps.size(); ++r) opened += gaps.gap[r] == 2e-6 && open.contacts.bond[gaps.contact[r]] == BondState::none;
   CHECK(opened == unbonded);
-  CHECK_THROWS_WITH_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.aperture_m=2e-6"}),
-                       doctest::Contains("smooth_joint.aperture_m: is the opening of the damaged boundaries"), gbmlab::InputError);
+  // Without damage no boundary is open (an effect's fit may hold the fraction at 0 and move the aperture).
+  const auto closed = build_world(small_specimen(), load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml",
+                                                                  {"smooth_joint.aperture_m=2e-6"}));
+  const auto& closed_gaps = closed.contacts.of<SmoothJoint>().gap;
+  CHECK(std::all_of(closed_gaps.begin(), closed_gaps.end(), [](double g) { return g == 0; }));
+  CHECK_THROWS_WITH_AS(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.aperture_m=-1e-6"}),
+                       doctest::Contains("smooth_joint.aperture_m: must lie in [0, 1e-4] m"), gbmlab::InputError);
 
   const auto weibull = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"parallel_bond.weibull_modulus=3"});
   const auto v = build_world(small_specimen(), weibull);

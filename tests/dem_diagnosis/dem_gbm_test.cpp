@@ -67,6 +67,8 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
             .find("two grain diameters") != std::string::npos);
   CHECK(error_of([] { dem_effects(kGranulated, {"parallel_bond.weibull_modulus=3"}, {"grain_heterogeneity"}); })
             .find("set already") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.damage_fraction=0.2"}, {"boundary_opening"}); })
+            .find("set already") != std::string::npos);
   auto d = tiny("dem_gbm_refusals", {"boundary_damage", "boundary_friction"});
   d.responses = {{"UCS_MPa", 1, 1, 0, ""}};
   d.budget = 17;  // null 6 + two candidates of 2 parameters, 6 each = 18
@@ -153,10 +155,15 @@ TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error
 TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its absent value") {
   const auto c = dem_effects(kGranulated, kCoarse, effect_names());
   REQUIRE(c.size() == effect_names().size());
-  // The default candidates leave grain_size out (it cannot share specimens between points).
+  // The default candidates leave grain_size out (it cannot share specimens between points) and
+  // boundary_opening (at a zero aperture it is boundary_damage).
   const auto by_default = dem_effects(kGranulated, kCoarse, {});
-  CHECK(by_default.size() == c.size() - 1);
-  CHECK(std::none_of(by_default.begin(), by_default.end(), [](const DemEffect& e) { return e.name == "grain_size"; }));
+  CHECK(by_default.size() == c.size() - 2);
+  CHECK(std::none_of(by_default.begin(), by_default.end(),
+                     [](const DemEffect& e) { return e.name == "grain_size" || e.name == "boundary_opening"; }));
+  const auto& opening = find(c, "boundary_opening").parameters;
+  REQUIRE(opening.size() == 2);
+  CHECK(opening[1].key.assignments(2e-6).front() == "smooth_joint.aperture_m=2e-06");
   for (const auto& e : c)  // both corners of every effect's box are materials the reader accepts
     for (const bool upper : {false, true}) {
       auto o = kCoarse;
