@@ -1,11 +1,14 @@
 """The step-4 variants against the lab (scripts/dem_step4.sh): every test in rows.csv, and per variant
 the mean over seeds of each row, its gap to the lab, the RMS gap over sigma3 > 0.08 UCS and the UCS
-and sigma_t against the lab's in table.md."""
+and sigma_t against the lab's in table.md. Variants with no runs in RUNS keep their rows.csv rows."""
 import csv, json, math, os, statistics, sys
 
 runs, lab_csv, report = sys.argv[1], sys.argv[2], sys.argv[3]
 variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 75 deg (the paper's fix)",
-            "friction75_cb3": "phi_b 75 deg, c_b 10.6 -> 3 MPa", "patton40": "Patton: phi_r 35 + i 40 deg"}
+            "friction75_cb3": "phi_b 75 deg, c_b 10.6 -> 3 MPa", "patton40": "Patton: phi_r 35 + i 40 deg",
+            "bond75_mu35": "75 deg in the bonded strength only (sliding at tan 35 deg)",
+            "slide75": "75 deg in the unbonded sliding only (bonded strength at 35 deg)",
+            "f75_open50_g2um": "phi_b 75 deg, half the boundaries open by 2 um (no tension test)"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
@@ -13,9 +16,18 @@ for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
 tests = ["tension", "ucs", "biaxial_3.5MPa", "biaxial_10MPa", "biaxial_35MPa"]
 sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 10.0, "biaxial_35MPa": 35.0}
 rows, means = [], {}
+# A variant whose runs are not here (another machine made them) keeps its rows of the report's rows.csv.
+kept = list(csv.DictReader(open(f"{report}/rows.csv"))) if os.path.exists(f"{report}/rows.csv") else []
 for v in variants:
+    if not os.path.isdir(f"{runs}/{v}"):
+        for r in (r for r in kept if r["variant"] == v):
+            rows.append(r)
+            means.setdefault(v, {}).setdefault(r["test"], []).append(float(r["value_MPa"]))
+        continue
     for seed in sorted(d for d in os.listdir(f"{runs}/{v}") if d.startswith("seed")):
         for t in tests:
+            if not os.path.exists(f"{runs}/{v}/{seed}/{t}/summary.json"):
+                continue  # a test the variant does not run
             j = json.load(open(f"{runs}/{v}/{seed}/{t}/summary.json"))
             value = j["peak_strength_MPa"] if t == "tension" else j["sigma1_MPa"]
             rows.append(dict(variant=v, seed=seed[4:], test=t, value_MPa=value, lab_MPa=lab[t],
@@ -34,8 +46,8 @@ with open(f"{report}/table.md", "w") as fh:
     fh.write("|---|---:|---:|" + "---:|" * len(confined) + "---:|---:|\n")
     fh.write(f"| lab | {lab['tension']:.3f} | {lab['ucs']:.1f} | " + " | ".join(f"{lab[t]:.1f}" for t in confined) + " | | |\n")
     for v, text in variants.items():
-        m = {t: statistics.mean(means[v][t]) for t in tests}
-        cell = lambda t, d: f"{m[t]:.{d}f} ({100 * (m[t] / lab[t] - 1):+.0f} %)"
+        m = {t: statistics.mean(means[v][t]) for t in tests if t in means[v]}
+        cell = lambda t, d: f"{m[t]:.{d}f} ({100 * (m[t] / lab[t] - 1):+.0f} %)" if t in m else "not run"
         fh.write(f"| {text} | {cell('tension', 3)} | {cell('ucs', 1)} | " + " | ".join(cell(t, 1) for t in confined) +
                  f" | {rms(v):.1f} | {100 * (1 - rms(v) / rms('base')):+.0f} % |\n")
     fh.write(f"\nMeans over {len(means['base']['ucs'])} seeds; every test in rows.csv.\n")

@@ -197,7 +197,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   if (m.joint.sigma_b < 0 || m.joint.cohesion < 0) j.fail("sigma_b_Pa", 0, "strengths must not be negative");
   if (!(m.joint.phi_b_deg >= 0 && m.joint.phi_b_deg < 90)) j.fail("phi_b_deg", 0, "must lie in [0, 90)");
   j.check([&] { require_range(m.joint.psi_deg, 0, 89.999, "psi_deg"); }, {});
-  if (m.joint.mu && !(*m.joint.mu >= 0 && *m.joint.mu <= 10)) j.fail("mu", 0, "must lie in [0, 10]");
+  if (m.joint.mu && !(*m.joint.mu >= 0 && *m.joint.mu <= 10)) j.fail("mu", "must lie in [0, 10]");
   const auto shear = j.text("bond_shear", "coulomb");
   if (shear != "coulomb" && shear != "constant") j.fail("bond_shear", 0, "must be \"coulomb\" or \"constant\"");
   m.joint.coulomb_bond = shear == "coulomb";
@@ -213,7 +213,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
     d.sigma_T = r.number("sigma_T_Pa", d.sigma_T);
     d.u_c = r.number("u_c_m", 0.0);
     if (m.joint.psi_deg != 0) j.fail("psi_deg", 0, "rough grain boundaries dilate by their i_deg; leave psi_deg out");
-    if (m.joint.mu) j.fail("mu", 0, "rough grain boundaries slide at phi_r_deg + i_deg; give phi_r_deg, not mu");
+    if (m.joint.mu) j.fail("mu", "rough grain boundaries slide at phi_r_deg + i_deg; give phi_r_deg, not mu");
     try {
       validate(d);
     } catch (const InputError& e) {
