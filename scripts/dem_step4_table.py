@@ -8,21 +8,32 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "friction75_cb3": "phi_b 75 deg, c_b 10.6 -> 3 MPa", "patton40": "Patton: phi_r 35 + i 40 deg",
             "bond75_mu35": "75 deg in the bonded strength only (sliding at tan 35 deg)",
             "slide75": "75 deg in the unbonded sliding only (bonded strength at 35 deg)",
-            "f75_open50_g2um": "phi_b 75 deg, half the boundaries open by 2 um (no tension test)"}
+            "f75_open50_g2um": "phi_b 75 deg, half the boundaries open by 2 um (no tension test)",
+            # scripts/dem_opening_probe.sh (10 x 25 mm)
+            "dmg50": "half the boundaries unbonded (closed)", "dmg50_g2um": "half the boundaries open by 2 um",
+            "dmg50_g8um": "half the boundaries open by 8 um",
+            "dmg50_g2um_cb25": "half open by 2 um, c_b 10.6 -> 25 MPa", "dmg50_g2um_cb50": "half open by 2 um, c_b 10.6 -> 50 MPa",
+            "f75": "phi_b 75 deg", "f55_dmg50_g2um": "phi_b 55 deg, half the boundaries open by 2 um",
+            "f75_dmg50_g2um": "phi_b 75 deg, half the boundaries open by 2 um"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
     lab[key] = -float(r["sigma3_MPa"]) if r["test"] == "tension" else float(r["sigma1_MPa"])
+    if r["test"] == "ucs" and r["E_GPa"]:
+        lab_E = float(r["E_GPa"])
 tests = ["tension", "ucs", "biaxial_3.5MPa", "biaxial_10MPa", "biaxial_35MPa"]
 sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 10.0, "biaxial_35MPa": 35.0}
-rows, means = [], {}
+rows, means, modulus = [], {}, {}
 # A variant whose runs are not here (another machine made them) keeps its rows of the report's rows.csv.
 kept = list(csv.DictReader(open(f"{report}/rows.csv"))) if os.path.exists(f"{report}/rows.csv") else []
+variants = {v: text for v, text in variants.items() if os.path.isdir(f"{runs}/{v}") or any(r["variant"] == v for r in kept)}
 for v in variants:
     if not os.path.isdir(f"{runs}/{v}"):
         for r in (r for r in kept if r["variant"] == v):
             rows.append(r)
             means.setdefault(v, {}).setdefault(r["test"], []).append(float(r["value_MPa"]))
+            if r.get("E_GPa"):
+                modulus.setdefault(v, []).append(float(r["E_GPa"]))
         continue
     for seed in sorted(d for d in os.listdir(f"{runs}/{v}") if d.startswith("seed")):
         for t in tests:
@@ -30,24 +41,31 @@ for v in variants:
                 continue  # a test the variant does not run
             j = json.load(open(f"{runs}/{v}/{seed}/{t}/summary.json"))
             value = j["peak_strength_MPa"] if t == "tension" else j["sigma1_MPa"]
-            rows.append(dict(variant=v, seed=seed[4:], test=t, value_MPa=value, lab_MPa=lab[t],
+            E = j["E_GPa"] if t == "ucs" else ""  # secant at 50 % of the peak
+            rows.append(dict(variant=v, seed=seed[4:], test=t, value_MPa=value, lab_MPa=lab[t], E_GPa=E,
                              peak_confirmed=str(j["peak_confirmed"]).lower(), steps=j["steps"], wall_time_s=round(j["wall_time_s"], 1)))
             means.setdefault(v, {}).setdefault(t, []).append(value)
+            if E != "":
+                modulus.setdefault(v, []).append(E)
 os.makedirs(report, exist_ok=True)
 with open(f"{report}/rows.csv", "w", newline="") as fh:
-    w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+    w = csv.DictWriter(fh, fieldnames=["variant", "seed", "test", "value_MPa", "lab_MPa", "E_GPa", "peak_confirmed", "steps",
+                                       "wall_time_s"], restval="")
     w.writeheader()
     w.writerows(rows)
 confined = [t for t in tests if sigma3[t] is not None and sigma3[t] > 0.08 * lab["ucs"]]
 rms = lambda v: math.sqrt(statistics.mean((statistics.mean(means[v][t]) - lab[t]) ** 2 for t in confined))
 with open(f"{report}/table.md", "w") as fh:
-    fh.write("| variant | sigma_t (MPa) | UCS (MPa) | " + " | ".join(f"sigma1 at {sigma3[t]:g} MPa" for t in confined) +
+    fh.write("| variant | sigma_t (MPa) | UCS (MPa) | E (GPa) | " + " | ".join(f"sigma1 at {sigma3[t]:g} MPa" for t in confined) +
              " | RMS gap, sigma3 > 0.08 UCS (MPa) | gap shrink |\n")
-    fh.write("|---|---:|---:|" + "---:|" * len(confined) + "---:|---:|\n")
-    fh.write(f"| lab | {lab['tension']:.3f} | {lab['ucs']:.1f} | " + " | ".join(f"{lab[t]:.1f}" for t in confined) + " | | |\n")
+    fh.write("|---|---:|---:|---:|" + "---:|" * len(confined) + "---:|---:|\n")
+    fh.write(f"| lab | {lab['tension']:.3f} | {lab['ucs']:.1f} | {lab_E:.1f} | " + " | ".join(f"{lab[t]:.1f}" for t in confined) +
+             " | | |\n")
     for v, text in variants.items():
         m = {t: statistics.mean(means[v][t]) for t in tests if t in means[v]}
         cell = lambda t, d: f"{m[t]:.{d}f} ({100 * (m[t] / lab[t] - 1):+.0f} %)" if t in m else "not run"
-        fh.write(f"| {text} | {cell('tension', 3)} | {cell('ucs', 1)} | " + " | ".join(cell(t, 1) for t in confined) +
+        E = f"{statistics.mean(modulus[v]):.1f}" if v in modulus else "not read"
+        fh.write(f"| {text} | {cell('tension', 3)} | {cell('ucs', 1)} | {E} | " + " | ".join(cell(t, 1) for t in confined) +
                  f" | {rms(v):.1f} | {100 * (1 - rms(v) / rms('base')):+.0f} % |\n")
-    fh.write(f"\nMeans over {len(means['base']['ucs'])} seeds; every test in rows.csv.\n")
+    fh.write(f"\nMeans over {len(means['base']['ucs'])} seeds; every test in rows.csv. E: the UCS tests' secant at 50 % of the "
+             "peak (rows run before this column: not read).\n")
