@@ -19,7 +19,8 @@
 //   forces(ForcePass&, Table&)    the kernel over every row (an `omp for nowait` loop)
 //   add_stiffness(...)            its share of a particle's stiffness sums (critical timestep)
 //   add_energy(...)               its stored strain energy
-//   kept_apart(BondState)         a rebuild keeps the contact even when the pair is not a candidate
+//   kept(Table&, row, BondState, candidate)  whether a rebuild keeps the contact (candidate: the
+//                                 broad phase lists the pair; a dropped candidate becomes a new linear contact)
 //   on_break(Table&, row, BreakEvent&)  the loads and crack normal of a break; clears them
 //   state(Table&, row)            the state beyond Fn, Fs (bond loads, joint gap): output and hash
 #include <cstdint>

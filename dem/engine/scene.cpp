@@ -124,7 +124,7 @@ LinearDef linear_def(const Fields& f, bool incremental_default) {
 // The keys each contact model takes besides i, j and model.
 const std::map<std::string, std::set<std::string>>& model_keys() {
   static const std::set<std::string> joint{"normal", "kn", "ks", "inherit", "sigma_b", "c_b", "phi_b_deg", "lambda", "bonded",
-                                          "aperture"};
+                                          "aperture", "large_strain"};
   static const std::map<std::string, std::set<std::string>> keys = [] {
     std::map<std::string, std::set<std::string>> k;
     k["linear"] = kLinearKeys;
@@ -165,6 +165,7 @@ JointDef joint_def(const Fields& f, const json& j, const Scene& s, std::uint32_t
   d.phi_b_deg = f.number("phi_b_deg", 0.0);
   d.bonded = f.boolean("bonded", true);
   d.aperture = f.number("aperture", 0.0);
+  d.large_strain = f.boolean("large_strain", false);
   return d;
 }
 

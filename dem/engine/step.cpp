@@ -115,8 +115,14 @@ void rebuild(World& w) {
     if (pair_key(c.i[order[k]], c.j[order[k]]) == pair_key(c.i[order[k - 1]], c.j[order[k - 1]]))
       throw_input_error("", 0, "contacts", "two contacts join particles {} and {}", c.i[order[k]], c.j[order[k]]);
 
-  // Merge with the broad phase: keep bonds and joints always, keep a linear contact while its
-  // pair is a candidate, add the new candidates as (not yet touching) linear contacts.
+  // Merge with the broad phase: each model says what it keeps (bonds and joints always, a linear
+  // contact while its pair is a candidate); the new candidates are added as (not yet touching)
+  // linear contacts.
+  const auto keeps = [&](std::size_t k, bool candidate) {
+    bool kept = false;
+    visit_model(c.model[k], [&]<typename M>() { kept = M::kept(c.template of<M>(), c.row[k], c.bond[k], candidate); });
+    return kept;
+  };
   const auto candidates = candidate_pairs(p.x, p.y, p.radius, nb.skin);
   std::vector<std::size_t> source;
   std::vector<std::uint64_t> fresh;
@@ -126,13 +132,17 @@ void rebuild(World& w) {
     const std::uint64_t ka = a < order.size() ? pair_key(c.i[order[a]], c.j[order[a]]) : ~0ull;
     const std::uint64_t kb = b < candidates.size() ? candidates[b] : ~0ull;
     if (ka == kb) {
-      source.push_back(order[a++]);
+      const std::size_t k = order[a++];
+      if (keeps(k, true)) {
+        source.push_back(k);
+      } else {  // a joint deleted in large-strain mode: the touching pair starts over as a linear contact
+        source.push_back(kNew);
+        fresh.push_back(kb);
+      }
       ++b;
     } else if (ka < kb) {
       const std::size_t k = order[a++];
-      bool kept = false;
-      visit_model(c.model[k], [&]<typename M>() { kept = M::kept_apart(c.bond[k]); });
-      if (kept) source.push_back(k);
+      if (keeps(k, false)) source.push_back(k);
     } else {
       source.push_back(kNew);
       fresh.push_back(kb);

@@ -47,6 +47,12 @@ public:
     if (!(v > 0)) fail(key, line((*t_)[key]), fmt::format("must be positive, got {}", v));
     return v;
   }
+  bool boolean(const std::string& key, bool fallback) const {
+    const auto node = (*t_)[key];
+    if (!node) return fallback;
+    if (!node.is_boolean()) fail(key, line(node), "must be true or false");  // not 1 or "yes"
+    return *node.value<bool>();
+  }
   std::string text(const std::string& key, const std::string& fallback) const {
     const auto node = (*t_)[key];
     if (!node) return fallback;
@@ -187,7 +193,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
 
   const Table j(root, "smooth_joint", label,
                 {"stiffness_factor", "sigma_b_Pa", "c_b_Pa", "phi_b_deg", "psi_deg", "mu", "bond_shear", "roughness",
-                 "damage_fraction", "aperture_m"});
+                 "damage_fraction", "aperture_m", "large_strain"});
   m.joint.stiffness_factor = j.positive("stiffness_factor");
   m.joint.sigma_b = j.pascals("sigma_b_Pa", 0, 1e11);
   m.joint.cohesion = j.pascals("c_b_Pa", 0, 1e11);
@@ -204,6 +210,7 @@ MaterialDef parse_material(const std::string& text, const std::string& label, co
   m.joint.damage_fraction = j.number("damage_fraction", 0.0);
   if (!(m.joint.damage_fraction >= 0 && m.joint.damage_fraction < 1)) j.fail("damage_fraction", "must lie in [0, 1)");
   m.joint.aperture = j.number("aperture_m", 0.0);
+  m.joint.large_strain = j.boolean("large_strain", false);
   if (!(m.joint.aperture >= 0 && m.joint.aperture <= 1e-4)) j.fail("aperture_m", "must lie in [0, 1e-4] m");
   if (const auto* rough = j.subtable("roughness")) {  // rough grain boundaries (dem/engine/models/rough_joint.hpp)
     const Table r(rough, "smooth_joint.roughness", label, {"phi_r_deg", "i_deg", "sigma_T_Pa", "u_c_m"});
@@ -278,6 +285,7 @@ JointDef grain_boundary_joint(const MaterialDef& m, double R_A, double R_B, doub
   d.mu = m.joint.mu.value_or(std::tan(rad(m.joint.phi_b_deg)));  // default: Bahrani et al.'s one angle
   d.psi_deg = m.joint.psi_deg;
   d.lambda = m.bond.lambda;
+  d.large_strain = m.joint.large_strain;
   return d;
 }
 

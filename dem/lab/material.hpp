@@ -30,6 +30,9 @@ struct JointMaterial {
   // nothing until closed by it, so the specimen is soft until the load (or the confinement) has
   // closed the cracks the heating opened [m].
   double aperture = 0;
+  // PFC's large-strain smooth joints (sj_large): an unbonded boundary that opens is deleted, and
+  // its particles, touching again, meet as ordinary contacts (contacts.mu). Default: kept for ever.
+  bool large_strain = false;
 };
 
 struct MaterialDef {

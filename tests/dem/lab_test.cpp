@@ -290,6 +290,10 @@ height_m = 0.05
   CHECK(split_joint.mu == 0.7);
   CHECK(bad("smooth_joint.mu=-0.1") == "m.toml: smooth_joint.mu: must lie in [0, 10]");
   CHECK(parse_material(good, "m.toml", {"smooth_joint.mu=0.7"}).joint.mu == 0.7);
+  // Large-strain joints (PFC's sj_large) are a switch the joints carry; small-strain by default.
+  CHECK_FALSE(grain_boundary_joint(parse_material(good, "m.toml"), 1e-3, 1e-3, 1, 0, 1).large_strain);
+  CHECK(grain_boundary_joint(parse_material(good, "m.toml", {"smooth_joint.large_strain=true"}), 1e-3, 1e-3, 1, 0, 1).large_strain);
+  CHECK(bad("smooth_joint.large_strain=1") == "m.toml: smooth_joint.large_strain: must be true or false");
 
   // Rough grain boundaries: a nested key switches them on; phi_r defaults to the joint's phi_b.
   const auto rough = parse_material(good, "m.toml", {"smooth_joint.roughness.i_deg=40"});

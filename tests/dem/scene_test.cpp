@@ -69,11 +69,17 @@ TEST_CASE("scene: inherited smooth-joint stiffness follows k_bar = factor (k_n/A
   CHECK(joints.props[joints.prop[0]].mu == approx(0.70020753820970977));  // mu defaults to tan(35 deg)
 }
 
-TEST_CASE("scene: an unbonded joint's aperture is its opening at the start") {
+TEST_CASE("scene: an unbonded joint's aperture is its opening at the start, large_strain its deletion when open") {
   const auto s = parse_scene(R"({"steps": 1, )" + kTwo + R"(, "contacts": [{"i": 0, "j": 1, "model": "smooth_joint",
       "normal": [1, 0], "kn": 1e12, "ks": 1e12, "bonded": false, "aperture": 3e-6}]})",
                              "s.json");
   CHECK(s.world.contacts.of<SmoothJoint>().gap[0] == 3e-6);
+  const auto l = parse_scene(R"({"steps": 1, )" + kTwo + R"(, "contacts": [{"i": 0, "j": 1, "model": "smooth_joint",
+      "normal": [1, 0], "kn": 1e12, "ks": 1e12, "bonded": false, "large_strain": true}]})",
+                             "s.json");
+  const auto& joints = l.world.contacts.of<SmoothJoint>();
+  REQUIRE(joints.size() == 1);  // closed: kept
+  CHECK(joints.props[joints.prop[0]].large_strain);
 }
 
 TEST_CASE("scene: a run writes the four outputs with their columns, and refuses to overwrite them") {

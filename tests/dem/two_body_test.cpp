@@ -114,7 +114,7 @@ TEST_CASE("parallel bond: sheared under compression it breaks at c + (Fn/A) tan(
 namespace {
 // A smooth joint with a horizontal plane between two disks whose centre line is 30 degrees off
 // the joint normal.
-World inclined_pair(double psi_deg, bool bonded, double aperture = 0) {
+World inclined_pair(double psi_deg, bool bonded, double aperture = 0, bool large_strain = false) {
   const double R = 1e-3, d = 2 * R;
   World w;
   add_particle(w, 0, 0, R, kDensity);
@@ -127,6 +127,7 @@ World inclined_pair(double psi_deg, bool bonded, double aperture = 0) {
   j.psi_deg = psi_deg;
   j.bonded = bonded;
   j.aperture = aperture;
+  j.large_strain = large_strain;
   add_contact<SmoothJoint>(w, 0, 1, j);
   fix_particle(w, 0);
   return w;
@@ -182,6 +183,27 @@ TEST_CASE("smooth joint: an unbonded joint with an aperture carries nothing unti
   REQUIRE(closed > g0);
   CHECK(w.contacts.Fn[0] == approx(w.contacts.of<SmoothJoint>().Kn[0] * (closed - g0)).epsilon(1e-9));
   CHECK_THROWS_WITH_AS(inclined_pair(0, true, g0), doctest::Contains("only an unbonded one has an aperture"), gbmlab::InputError);
+}
+
+TEST_CASE("smooth joint: in large-strain mode an unbonded joint that opened is deleted, the pair meets again as a linear contact") {
+  for (const bool large : {false, true}) {
+    auto w = inclined_pair(0, false, 0, large);
+    w.def.skin = 2e-8;  // rebuilds every 1e-8 m of motion
+    w.def.new_contacts = linear(1e9, 0.5);
+    prepare(w);
+    w.def.dt = w.dt;  // the joint's timestep throughout: with no contact the automatic one has no stiffness to follow
+    drive(w, 0, 1e-3, 3e-7);  // open along n_j, well past the skin
+    CHECK(w.contacts.size() == (large ? 0u : 1u));
+    drive(w, 0, -1e-3, 6e-7);  // and close it again, 3e-7 into overlap along n_j
+    REQUIRE(w.contacts.size() == 1);
+    CHECK(w.contacts.model[0] == (large ? model_id<Linear> : model_id<SmoothJoint>));
+    if (large) {  // the centre line is 30 deg off n_j: F = k_n (overlap along it)
+      const double overlap = 2e-3 - std::hypot(w.particles.x[1], w.particles.y[1]);
+      CHECK(w.contacts.Fn[0] == approx(1e9 * overlap).epsilon(1e-6));
+    } else {
+      CHECK(w.contacts.Fn[0] > 0);
+    }
+  }
 }
 
 TEST_CASE("smooth joint: bonded, it breaks in tension at sigma_b A and in shear at (C_b + sigma tan phi_b) A") {

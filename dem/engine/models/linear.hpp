@@ -112,7 +112,7 @@ struct Linear {
   static void add_energy(const Table& t, std::size_t r, BondState, double Fn, double Fs, double, double& e) {
     e += spring_energy(Fn, t.kn[r]) + spring_energy(Fs, t.ks[r]);
   }
-  static bool kept_apart(BondState) { return false; }  // only while the broad phase lists the pair
+  static bool kept(const Table&, std::size_t, BondState, bool candidate) { return candidate; }  // while the broad phase lists the pair
   static void on_break(Table&, std::size_t, BreakEvent&) {}
   static ContactState state(const Table&, std::size_t) { return {}; }
 };

@@ -163,7 +163,7 @@ struct ParallelBond {
     e += spring_energy(t.Fn_bar[r], t.kn_bar[r] * bp.area()) + spring_energy(t.Fs_bar[r], t.ks_bar[r] * bp.area()) +
          spring_energy(t.M_bar[r], t.kn_bar[r] * bp.inertia());
   }
-  static bool kept_apart(BondState bond) { return bond == BondState::intact; }
+  static bool kept(const Table&, std::size_t, BondState bond, bool candidate) { return candidate || bond == BondState::intact; }
   static void on_break(Table& t, std::size_t r, BreakEvent& e) {  // crack plane: the contact's
     e.Fn = t.break_Fn[r], e.Fs = t.break_Fs[r], e.M = t.break_M[r];
     t.break_Fn[r] = t.break_Fs[r] = t.break_M[r] = 0;

@@ -51,12 +51,14 @@ struct RoughProps {
   double phi_r = 0, i0 = 0;                          // [rad]
   double sigma_T = 0, u_c = 0;                       // [Pa], [m]
   double tan_phi_r = 0, tan_phi_ri0 = 0, tan_i0 = 0; // unworn [-]
+  bool large_strain = false;
   bool operator==(const RoughProps&) const = default;
 };
 
 inline RoughProps rough_props(const JointDef& j, const RoughnessDef& r) {
   RoughProps q;
   q.sigma_b = j.sigma_b, q.cohesion = j.cohesion, q.tan_phi_b = std::tan(rad(j.phi_b_deg));
+  q.large_strain = j.large_strain;
   q.phi_r = rad(r.phi_r_deg), q.i0 = rad(r.i_deg), q.sigma_T = r.sigma_T, q.u_c = r.u_c;
   q.tan_phi_r = std::tan(q.phi_r), q.tan_phi_ri0 = std::tan(q.phi_r + q.i0), q.tan_i0 = std::tan(q.i0);
   return q;
@@ -151,7 +153,9 @@ struct RoughJoint {
   static void add_energy(const Table& t, std::size_t r, BondState, double Fn, double Fs, double, double& e) {
     e += spring_energy(Fn, t.Kn[r]) + spring_energy(Fs, t.Ks[r]);
   }
-  static bool kept_apart(BondState) { return true; }
+  static bool kept(const Table& t, std::size_t r, BondState bond, bool) {  // as the smooth joint's
+    return !(t.props[t.prop[r]].large_strain && bond != BondState::intact && t.gap[r] > 0);
+  }
   static void on_break(Table& t, std::size_t r, BreakEvent& e) {
     e.Fn = t.break_Fn[r], e.Fs = t.break_Fs[r], e.M = 0;
     e.nx = t.nx[r], e.ny = t.ny[r];

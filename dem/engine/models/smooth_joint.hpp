@@ -146,6 +146,9 @@ struct JointDef {
   // [m] an unbonded joint's initial opening: it carries nothing until closed by this much (a
   // boundary the heating left open).
   double aperture = 0;
+  // PFC's large-strain mode (sj_large, spec 3.7): unbonded and open, the joint is deleted at the
+  // next neighbour-list rebuild (PFC: at the next cycle); default small-strain, never deleted.
+  bool large_strain = false;
 };
 
 // What a grain-boundary joint inherits its stiffness from (Bahrani et al. 3.4): the linear contact
@@ -219,6 +222,7 @@ struct SmoothJoint {
   struct Props {
     double sigma_b = 0, cohesion = 0;  // [Pa]
     double tan_phi_b = 0, mu = 0, tan_psi = 0;  // [-]
+    bool large_strain = false;
     bool operator==(const Props&) const = default;
   };
   struct Table : ModelTable<Props> {
@@ -240,7 +244,7 @@ struct SmoothJoint {
     const auto g = joint_geometry(d, pair);
     t.nx[r] = g.nx, t.ny[r] = g.ny, t.A[r] = g.A, t.Kn[r] = g.Kn, t.Ks[r] = g.Ks;
     const double tan_phi_b = std::tan(rad(d.phi_b_deg));
-    t.prop[r] = t.intern({d.sigma_b, d.cohesion, tan_phi_b, d.mu.value_or(tan_phi_b), std::tan(rad(d.psi_deg))});
+    t.prop[r] = t.intern({d.sigma_b, d.cohesion, tan_phi_b, d.mu.value_or(tan_phi_b), std::tan(rad(d.psi_deg)), d.large_strain});
     t.gap[r] = d.aperture;
   }
 
@@ -272,7 +276,11 @@ struct SmoothJoint {
   static void add_energy(const Table& t, std::size_t r, BondState, double Fn, double Fs, double, double& e) {
     e += spring_energy(Fn, t.Kn[r]) + spring_energy(Fs, t.Ks[r]);
   }
-  static bool kept_apart(BondState) { return true; }  // a grain boundary stays, bonded or not
+  // A grain boundary stays, bonded or not; in large-strain mode an unbonded one that is open is
+  // deleted (PFC's sj_large), and its pair, if it touches again, gets a new linear contact.
+  static bool kept(const Table& t, std::size_t r, BondState bond, bool) {
+    return !(t.props[t.prop[r]].large_strain && bond != BondState::intact && t.gap[r] > 0);
+  }
   static void on_break(Table& t, std::size_t r, BreakEvent& e) {  // crack plane: the joint's
     e.Fn = t.break_Fn[r], e.Fs = t.break_Fs[r], e.M = 0;
     e.nx = t.nx[r], e.ny = t.ny[r];
