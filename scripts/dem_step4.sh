@@ -26,6 +26,10 @@ suite friction75_cb3 --tension --set smooth_joint.phi_b_deg=75 --set smooth_join
 suite patton40 --tension --set smooth_joint.roughness.i_deg=40
 suite bond75_mu35 --tension --set smooth_joint.phi_b_deg=75 --set smooth_joint.mu=0.7002075382
 suite slide75 --tension --set smooth_joint.mu=3.7320508076
-suite f75_open50_g2um --set smooth_joint.phi_b_deg=75 --set smooth_joint.damage_fraction=0.5 --set smooth_joint.aperture_m=2e-6
+# --stop-strain-share 1: closing its open boundaries, one test (seed 2, 10 MPa) dipped 10 % at a
+# deviator of 2.4 MPa and 7e-5 strain and the default 0.2 share stopped it there; a genuine peak is
+# the same bits with any share (the share only sets how long the test goes on past it).
+suite f75_open50_g2um --stop-strain-share 1 --set smooth_joint.phi_b_deg=75 --set smooth_joint.damage_fraction=0.5 \
+  --set smooth_joint.aperture_m=2e-6
 python3 scripts/dem_step4_table.py "$runs" data/lab/wombeyan_granulated.csv "reports/dem_diagnosis/step4_$size"
 echo "gbmlab step 4 by hand: $size mm, $seeds seeds, $(( $(date +%s) - start )) s -> reports/dem_diagnosis/step4_$size/"

@@ -6,7 +6,7 @@ namespace gbmlab::dem {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x67626d6c61622d31ull;  // "gbmlab-1"
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: joints' property sets carry large_strain
 
 // Walks every column of a world (the same order for writing and reading).
 template <typename Archive, typename W>
@@ -53,7 +53,7 @@ void read_world(BinaryReader& in, World& w) {
   in.get(magic), in.get(version), in.get(models), in.get(world_size), in.get(def_size);
   if (magic != kMagic || version != kVersion || models != ContactModels::size || world_size != sizeof(World) ||
       def_size != sizeof(WorldDef))
-    throw_input_error(in.source(), 0, "", "not a checkpoint of this gbmlab build");
+    throw_input_error(in.source(), 0, "", "not a checkpoint of this gbmlab build (remove it to start over)");
   w = World{};
   columns(in, w);
 }
