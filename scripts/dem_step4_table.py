@@ -9,7 +9,7 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "bond75_mu35": "75 deg in the bonded strength only (sliding at tan 35 deg)",
             "slide75": "75 deg in the unbonded sliding only (bonded strength at 35 deg)",
             "f75_open50_g2um": "phi_b 75 deg, half the boundaries open by 2 um (no tension test)",
-            # scripts/dem_opening_probe.sh (10 x 25 mm)
+            # the opening set (scripts/dem_step4.sh opening)
             "dmg50": "half the boundaries unbonded (closed)", "dmg50_g2um": "half the boundaries open by 2 um",
             "dmg50_g8um": "half the boundaries open by 8 um",
             "dmg50_g2um_cb25": "half open by 2 um, c_b 10.6 -> 25 MPa", "dmg50_g2um_cb50": "half open by 2 um, c_b 10.6 -> 50 MPa",
