@@ -153,8 +153,8 @@ struct RoughJoint {
   static void add_energy(const Table& t, std::size_t r, BondState, double Fn, double Fs, double, double& e) {
     e += spring_energy(Fn, t.Kn[r]) + spring_energy(Fs, t.Ks[r]);
   }
-  static bool kept(const Table& t, std::size_t r, BondState bond, bool) {  // as the smooth joint's
-    return !(t.props[t.prop[r]].large_strain && bond != BondState::intact && t.gap[r] > 0);
+  static bool kept(const Table& t, std::size_t r, BondState bond, bool) {
+    return joint_kept(t.props[t.prop[r]].large_strain, bond, t.gap[r]);
   }
   static void on_break(Table& t, std::size_t r, BreakEvent& e) {
     e.Fn = t.break_Fn[r], e.Fs = t.break_Fs[r], e.M = 0;

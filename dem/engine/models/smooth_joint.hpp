@@ -187,6 +187,13 @@ inline void validate(const JointDef& d) {
   if (d.bonded && d.aperture > 0) throw_input_error("", 0, "aperture", "a bonded joint is closed; only an unbonded one has an aperture");
 }
 
+// Whether a rebuild keeps a joint (smooth or rough): a grain boundary stays, bonded or not, except
+// in large-strain mode (PFC's sj_large), where an unbonded one that is open is deleted and its
+// pair, if it touches again, gets a new linear contact.
+inline bool joint_kept(bool large_strain, BondState bond, double gap) {
+  return !(large_strain && bond != BondState::intact && gap > 0);
+}
+
 // The columns every joint model has: its plane, its stiffness and its opening.
 struct JointGeometry {
   double nx = 0, ny = 0;  // normal in global axes, from the stored A (= i) to B
@@ -276,10 +283,8 @@ struct SmoothJoint {
   static void add_energy(const Table& t, std::size_t r, BondState, double Fn, double Fs, double, double& e) {
     e += spring_energy(Fn, t.Kn[r]) + spring_energy(Fs, t.Ks[r]);
   }
-  // A grain boundary stays, bonded or not; in large-strain mode an unbonded one that is open is
-  // deleted (PFC's sj_large), and its pair, if it touches again, gets a new linear contact.
   static bool kept(const Table& t, std::size_t r, BondState bond, bool) {
-    return !(t.props[t.prop[r]].large_strain && bond != BondState::intact && t.gap[r] > 0);
+    return joint_kept(t.props[t.prop[r]].large_strain, bond, t.gap[r]);
   }
   static void on_break(Table& t, std::size_t r, BreakEvent& e) {  // crack plane: the joint's
     e.Fn = t.break_Fn[r], e.Fs = t.break_Fs[r], e.M = 0;
