@@ -24,17 +24,13 @@ for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
         lab_E = float(r["E_GPa"])
 tests = ["tension", "ucs", "biaxial_3.5MPa", "biaxial_10MPa", "biaxial_35MPa"]
 sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 10.0, "biaxial_35MPa": 35.0}
-rows, means, modulus = [], {}, {}
+rows = []
 # A variant whose runs are not here (another machine made them) keeps its rows of the report's rows.csv.
 kept = list(csv.DictReader(open(f"{report}/rows.csv"))) if os.path.exists(f"{report}/rows.csv") else []
 variants = {v: text for v, text in variants.items() if os.path.isdir(f"{runs}/{v}") or any(r["variant"] == v for r in kept)}
 for v in variants:
     if not os.path.isdir(f"{runs}/{v}"):
-        for r in (r for r in kept if r["variant"] == v):
-            rows.append(r)
-            means.setdefault(v, {}).setdefault(r["test"], []).append(float(r["value_MPa"]))
-            if r.get("E_GPa"):
-                modulus.setdefault(v, []).append(float(r["E_GPa"]))
+        rows += [r for r in kept if r["variant"] == v]
         continue
     for seed in sorted(d for d in os.listdir(f"{runs}/{v}") if d.startswith("seed")):
         for t in tests:
@@ -45,9 +41,11 @@ for v in variants:
             E = j["E_GPa"] if t == "ucs" else ""  # secant at 50 % of the peak
             rows.append(dict(variant=v, seed=seed[4:], test=t, value_MPa=value, lab_MPa=lab[t], E_GPa=E,
                              peak_confirmed=str(j["peak_confirmed"]).lower(), steps=j["steps"], wall_time_s=round(j["wall_time_s"], 1)))
-            means.setdefault(v, {}).setdefault(t, []).append(value)
-            if E != "":
-                modulus.setdefault(v, []).append(E)
+means, modulus = {}, {}
+for r in rows:
+    means.setdefault(r["variant"], {}).setdefault(r["test"], []).append(float(r["value_MPa"]))
+    if r.get("E_GPa") not in (None, ""):
+        modulus.setdefault(r["variant"], []).append(float(r["E_GPa"]))
 os.makedirs(report, exist_ok=True)
 with open(f"{report}/rows.csv", "w", newline="") as fh:
     w = csv.DictWriter(fh, fieldnames=["variant", "seed", "test", "value_MPa", "lab_MPa", "E_GPa", "peak_confirmed", "steps",
