@@ -11,7 +11,14 @@
 #   opening  (default 10x25 mm, 2 seeds: 11 variants, 110 tests, ~30 min) half the boundaries
 #            unbonded, closed or open by 2 or 8 um, with a higher c_b, with phi_b 55 or 75 deg, and
 #            PFC's large-strain joints at 35 and 75 deg.
-#   scripts/dem_step4.sh [SET] [SIZE_MM] [SEEDS]
+#   soft     (default 10x25 mm, 2 seeds) the boundaries at the paper's softness: stiffness factor
+#            0.015 with c_b 13 MPa holds UCS and sigma_t at E ~9 GPa (the paper's GBM: 0.023 x
+#            inherited, E 8.5 GPa; reports/calibration/README.md), at phi_b 35 and 75 deg, with c_b
+#            lowered, and with the grains' particle friction at the paper's 0.5 (the grains not held).
+#            VARIANTS (comma-separated, optional) runs only those; the base is the step4 or opening
+#            set's runs of the same size when they are there (the same material and seeds: the same bits).
+#   scripts/dem_step4.sh [SET] [SIZE_MM] [SEEDS] [VARIANTS]
+# GBMLAB names the binary (default build/gbmlab; a copy lets build/ be rebuilt during a long set).
 # Runs are kept in runs/SET_SIZE/VARIANT/ (a rerun resumes and rewrites its suite tables); the table
 # -> reports/dem_diagnosis/SET_SIZE/.
 set -euo pipefail
@@ -19,14 +26,16 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 set_name=${1:-step4}
 case $set_name in
   step4) size=${2:-20x50}; seeds=${3:-3} ;;
-  opening) size=${2:-10x25}; seeds=${3:-2} ;;
-  *) echo "scripts/dem_step4.sh: the set must be step4 or opening, got '$set_name'" >&2; exit 2 ;;
+  opening|soft) size=${2:-10x25}; seeds=${3:-2} ;;
+  *) echo "scripts/dem_step4.sh: the set must be step4, opening or soft, got '$set_name'" >&2; exit 2 ;;
 esac
 runs=runs/${set_name}_$size
 start=$(date +%s)
+only=${4:-}
 suite() {
   local variant=$1; shift
-  build/gbmlab dem suite --material data/dem/marble_granulated_calibrated.toml --size-mm "$size" --seeds "$seeds" \
+  [ -z "$only" ] || [[ ",$only," == *",$variant,"* ]] || return 0
+  "${GBMLAB:-build/gbmlab}" dem suite --material data/dem/marble_granulated_calibrated.toml --size-mm "$size" --seeds "$seeds" \
     --sigma3-MPa 0,3.5,10,35 --no-plot --force --out "$runs/$variant" "$@" 2> "$runs/$variant.log" > /dev/null
 }
 open50=(--set smooth_joint.damage_fraction=0.5)
@@ -43,6 +52,17 @@ if [ "$set_name" = step4 ]; then
   # the same bits with any share (the share only sets how long the test goes on past it).
   suite f75_open50_g2um --stop-strain-share 1 --set smooth_joint.phi_b_deg=75 "${open50[@]}" \
     --set smooth_joint.aperture_m=2e-6
+elif [ "$set_name" = soft ]; then
+  for other in step4 opening; do
+    [ -e "$runs/base" ] || [ ! -d "runs/${other}_$size/base" ] || ln -s "$PWD/runs/${other}_$size/base" "$runs/base"
+  done
+  [ -e "$runs/base" ] || suite base --tension
+  soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)
+  suite soft35 --tension "${soft[@]}"
+  suite soft75 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75
+  suite soft75_cb3 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set smooth_joint.c_b_Pa=3e6
+  suite soft35_mu05 --tension "${soft[@]}" --set contacts.mu=0.5
+  suite soft75_mu05 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set contacts.mu=0.5
 else
   suite base --tension
   suite dmg50 --tension "${open50[@]}"

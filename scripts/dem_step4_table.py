@@ -15,7 +15,12 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "dmg50_g2um_cb25": "half open by 2 um, c_b 10.6 -> 25 MPa", "dmg50_g2um_cb50": "half open by 2 um, c_b 10.6 -> 50 MPa",
             "f75": "phi_b 75 deg", "f55_dmg50_g2um": "phi_b 55 deg, half the boundaries open by 2 um",
             "f75_dmg50_g2um": "phi_b 75 deg, half the boundaries open by 2 um",
-            "large": "large-strain joints (PFC's sj_large)", "f75_large": "phi_b 75 deg, large-strain joints"}
+            "large": "large-strain joints (PFC's sj_large)", "f75_large": "phi_b 75 deg, large-strain joints",
+            # the soft set (scripts/dem_step4.sh soft)
+            "soft35": "soft boundaries (stiffness factor 0.015, c_b 13 MPa), phi_b 35 deg",
+            "soft75": "soft boundaries, phi_b 75 deg", "soft75_cb3": "soft boundaries, phi_b 75 deg, c_b 3 MPa",
+            "soft35_mu05": "soft boundaries, phi_b 35 deg, particle friction 0.07 -> 0.5",
+            "soft75_mu05": "soft boundaries, phi_b 75 deg, particle friction 0.07 -> 0.5"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
