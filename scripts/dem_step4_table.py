@@ -32,6 +32,10 @@ sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 1
 rows = []
 # A variant whose runs are not here (another machine made them) keeps its rows of the report's rows.csv.
 kept = list(csv.DictReader(open(f"{report}/rows.csv"))) if os.path.exists(f"{report}/rows.csv") else []
+# Another set without base runs takes the step4 set's base rows of the same size (the same material and seeds).
+step4_rows = os.path.join(os.path.dirname(os.path.normpath(report)), "step4_" + os.path.normpath(report).rsplit("_", 1)[-1], "rows.csv")
+if not os.path.isdir(f"{runs}/base") and not any(r["variant"] == "base" for r in kept) and os.path.exists(step4_rows):
+    kept += [r for r in csv.DictReader(open(step4_rows)) if r["variant"] == "base"]
 variants = {v: text for v, text in variants.items() if os.path.isdir(f"{runs}/{v}") or any(r["variant"] == v for r in kept)}
 for v in variants:
     if not os.path.isdir(f"{runs}/{v}"):
