@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The seed paper's step 4 by hand (issue 12): the granulated marble calibrated on UCS and sigma_t with
 # phi_b = 35 deg (data/dem/marble_granulated_calibrated.toml) against the lab's confined rows, and
-# variants of its grain boundaries, in two sets:
+# variants of its grain boundaries, in three sets:
 #   step4    (default 20x50 mm, 3 seeds: 7 variants, 102 tests, ~2.5 h on 2 cores) the paper's fix
 #            (phi_b = 75 deg), with it and the boundary cohesion lowered to bring the UCS back,
 #            Patton's law instead (phi_r 35 + i 40 deg, no shear-off, no wear), the 75 deg in the
@@ -11,12 +11,14 @@
 #   opening  (default 10x25 mm, 2 seeds: 11 variants, 110 tests, ~30 min) half the boundaries
 #            unbonded, closed or open by 2 or 8 um, with a higher c_b, with phi_b 55 or 75 deg, and
 #            PFC's large-strain joints at 35 and 75 deg.
-#   soft     (default 10x25 mm, 2 seeds) the boundaries at the paper's softness: stiffness factor
-#            0.015 with c_b 13 MPa holds UCS and sigma_t at E ~9 GPa (the paper's GBM: 0.023 x
-#            inherited, E 8.5 GPa; reports/calibration/README.md), at phi_b 35 and 75 deg, with c_b
-#            lowered, and with the grains' particle friction at the paper's 0.5 (the grains not held).
-#            VARIANTS (comma-separated, optional) runs only those; the base is the step4 or opening
-#            set's runs of the same size when they are there (the same material and seeds: the same bits).
+#   soft     (default 10x25 mm, 2 seeds: 7 variants, 70 tests, ~40 min) the boundaries at the
+#            paper's softness: stiffness factor 0.015 with c_b 13 MPa holds UCS and sigma_t at E ~9 GPa
+#            (the paper's GBM: 0.023 x inherited, E 8.5 GPa; reports/calibration/README.md), at phi_b
+#            35 and 75 deg, with c_b lowered, and with the grains' particle friction at 0.25 and the
+#            paper's 0.5 (the grains not held: what caps the confined rows?). The base is the step4 or
+#            opening set's runs of the same size when they are there (the same material and specimens).
+# VARIANTS (comma-separated, optional) runs only those; a set run without its base takes the base
+# rows of the step4 report of the same size.
 #   scripts/dem_step4.sh [SET] [SIZE_MM] [SEEDS] [VARIANTS]
 # GBMLAB names the binary (default build/gbmlab; a copy lets build/ be rebuilt during a long set).
 # Runs are kept in runs/SET_SIZE/VARIANT/ (a rerun resumes and rewrites its suite tables); the table
@@ -61,6 +63,8 @@ elif [ "$set_name" = soft ]; then
   suite soft35 --tension "${soft[@]}"
   suite soft75 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75
   suite soft75_cb3 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set smooth_joint.c_b_Pa=3e6
+  suite soft35_mu025 --tension "${soft[@]}" --set contacts.mu=0.25
+  suite soft75_mu025 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set contacts.mu=0.25
   suite soft35_mu05 --tension "${soft[@]}" --set contacts.mu=0.5
   suite soft75_mu05 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set contacts.mu=0.5
 else
