@@ -57,6 +57,8 @@ for r in rows:
     means.setdefault(r["variant"], {}).setdefault(r["test"], []).append(float(r["value_MPa"]))
     if r.get("E_GPa") not in (None, ""):
         modulus.setdefault(r["variant"], []).append(float(r["E_GPa"]))
+if "base" not in means:
+    sys.exit(f"dem_step4_table.py: no base rows in {runs}/base, {report}/rows.csv or {step4_rows}: run the set with its base")
 os.makedirs(report, exist_ok=True)
 with open(f"{report}/rows.csv", "w", newline="") as fh:
     w = csv.DictWriter(fh, fieldnames=["variant", "seed", "test", "value_MPa", "lab_MPa", "E_GPa", "peak_confirmed", "steps",
