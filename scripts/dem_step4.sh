@@ -11,12 +11,13 @@
 #   opening  (default 10x25 mm, 2 seeds: 11 variants, 110 tests, ~30 min) half the boundaries
 #            unbonded, closed or open by 2 or 8 um, with a higher c_b, with phi_b 55 or 75 deg, and
 #            PFC's large-strain joints at 35 and 75 deg.
-#   soft     (default 10x25 mm, 2 seeds: 7 variants, 70 tests, ~40 min) the boundaries at the
+#   soft     (default 10x25 mm, 2 seeds: 9 variants, 90 tests, ~50 min) the boundaries at the
 #            paper's softness: stiffness factor 0.015 with c_b 13 MPa holds UCS and sigma_t at E ~9 GPa
 #            (the paper's GBM: 0.023 x inherited, E 8.5 GPa; reports/calibration/README.md), at phi_b
-#            35 and 75 deg, with c_b lowered, and with the grains' particle friction at 0.25 and the
-#            paper's 0.5 (the grains not held: what caps the confined rows?). The base is the step4 or
-#            opening set's runs of the same size when they are there (the same material and specimens).
+#            35 and 75 deg, with c_b lowered, at the factor 0.05 between, and with the grains' particle
+#            friction at 0.25 and the paper's 0.5 (the grains not held: what caps the confined rows?).
+#            The base is the step4 or opening set's runs of the same size when they are there (the
+#            same material and specimens).
 # VARIANTS (comma-separated, optional) runs only those; a set run without its base takes the base
 # rows of the step4 report of the same size.
 #   scripts/dem_step4.sh [SET] [SIZE_MM] [SEEDS] [VARIANTS]
@@ -63,6 +64,9 @@ elif [ "$set_name" = soft ]; then
   suite soft35 --tension "${soft[@]}"
   suite soft75 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75
   suite soft75_cb3 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set smooth_joint.c_b_Pa=3e6
+  # between the two: factor 0.05 (E ~21 GPa with UCS and sigma_t held at the base's c_b)
+  suite mid35 --tension --set smooth_joint.stiffness_factor=0.05
+  suite mid75 --tension --set smooth_joint.stiffness_factor=0.05 --set smooth_joint.phi_b_deg=75
   suite soft35_mu025 --tension "${soft[@]}" --set contacts.mu=0.25
   suite soft75_mu025 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75 --set contacts.mu=0.25
   suite soft35_mu05 --tension "${soft[@]}" --set contacts.mu=0.5

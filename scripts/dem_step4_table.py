@@ -19,6 +19,7 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             # the soft set (scripts/dem_step4.sh soft)
             "soft35": "soft boundaries (stiffness factor 0.015, c_b 13 MPa), phi_b 35 deg",
             "soft75": "soft boundaries, phi_b 75 deg", "soft75_cb3": "soft boundaries, phi_b 75 deg, c_b 3 MPa",
+            "mid35": "boundaries between (stiffness factor 0.05), phi_b 35 deg", "mid75": "stiffness factor 0.05, phi_b 75 deg",
             "soft35_mu025": "soft boundaries, phi_b 35 deg, particle friction 0.07 -> 0.25",
             "soft75_mu025": "soft boundaries, phi_b 75 deg, particle friction 0.07 -> 0.25",
             "soft35_mu05": "soft boundaries, phi_b 35 deg, particle friction 0.07 -> 0.5",
