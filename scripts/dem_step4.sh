@@ -57,7 +57,7 @@ if [ "$set_name" = step4 ]; then
     --set smooth_joint.aperture_m=2e-6
 elif [ "$set_name" = soft ]; then
   for other in step4 opening; do
-    [ -e "$runs/base" ] || [ ! -d "runs/${other}_$size/base" ] || ln -s "$PWD/runs/${other}_$size/base" "$runs/base"
+    if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi
   done
   [ -e "$runs/base" ] || suite base --tension
   soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)

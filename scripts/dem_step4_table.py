@@ -80,5 +80,6 @@ with open(f"{report}/table.md", "w") as fh:
         E = f"{statistics.mean(modulus[v]):.1f}" if v in modulus else "not read"
         fh.write(f"| {text} | {cell('tension', 3)} | {cell('ucs', 1)} | {E} | " + " | ".join(cell(t, 1) for t in confined) +
                  f" | {rms(v):.1f} | {100 * (1 - rms(v) / rms('base')):+.0f} % |\n")
-    fh.write(f"\nMeans over {len(means['base']['ucs'])} seeds; every test in rows.csv. E: the UCS tests' secant at 50 % of the "
+    counts = sorted({len(means[v]["ucs"]) for v in variants if "ucs" in means[v]})
+    fh.write(f"\nMeans over {'-'.join(map(str, (counts[0], counts[-1]) if len(counts) > 1 else counts))} seeds; every test in rows.csv. E: the UCS tests' secant at 50 % of the "
              "peak (rows run before this column: not read).\n")
