@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 struct CalibrateOptions {
   std::vector<std::string> material, targets, free, set, extra_targets, steps;
-  std::string out, size_mm = "10x25", confirm_size_mm;
+  std::string out, size_mm = "10x25", confirm_size_mm, confinement = "walls";
   std::size_t budget = 24, design = 0, max_confinements = 3;
   unsigned seeds = 1, confirm_seeds = 3;
   int jobs = 0;
@@ -52,6 +52,7 @@ calibration::Calibration run_step(const CalibrateOptions& o, std::size_t k, cons
   def.budget = o.budget, def.design = o.design, def.seeds = o.seeds, def.confirm_seeds = o.confirm_seeds, def.jobs = o.jobs;
   std::tie(def.width, def.height) = parse_size_mm(o.size_mm, "--size-mm");
   if (!o.confirm_size_mm.empty()) std::tie(def.confirm_width, def.confirm_height) = parse_size_mm(o.confirm_size_mm, "--confirm-size-mm");
+  def.confinement = o.confinement == "membrane" ? dem::Confinement::membrane : dem::Confinement::walls;
   def.out = out;
   def.stop = stop;
   def.log = [](const std::string& line) { fmt::print(stderr, "gbmlab calibrate: {}\n", line); };
@@ -127,6 +128,9 @@ void add_calibrate_command(CLI::App& dem) {
       ->capture_default_str();
   c->add_flag("--confined", o->confined, "take the file's triaxial rows as targets (default for step intact)");
   c->add_flag("--no-confined", o->no_confined, "leave them out (default for step granulated)");
+  c->add_option("--confinement", o->confinement, "the biaxial tests' lateral boundary: walls (rigid servo walls) or membrane")
+      ->check(CLI::IsMember({"walls", "membrane"}))
+      ->capture_default_str();
   c->add_option("--jobs", o->jobs, "tests at a time, one thread each (default: the cores)");
   add_threads_option(c, o->threads);
   c->add_flag("--force", o->force, "replace a finished calibration's report (finished tests are kept)");

@@ -98,6 +98,7 @@ struct LoadingOptions {
   std::optional<double> cracking_factor;  // none: no cap after the first crack
   std::optional<double> stop_fraction;
   double stop_strain_share = 0.2;
+  std::string confinement = "walls";  // biaxial: walls | membrane
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
 
@@ -132,6 +133,7 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.stop_fraction = o.stop_fraction;
   require_range(o.stop_strain_share, 0, 10, "--stop-strain-share");
   d.stop_strain_share = o.stop_strain_share;
+  d.confinement = o.confinement == "membrane" ? Confinement::membrane : Confinement::walls;
   return d;
 }
 
@@ -149,7 +151,8 @@ std::string fingerprint(const Specimen& s, const MaterialDef& m, const LabDef& d
                      m.file, s.def.width * 1e3, s.def.height * 1e3, s.def.seed, s.x.size(), lab_test_name(d.test), d.sigma3,
                      d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor, d.cracking_factor.value_or(d.fast_factor),
                      d.unbalanced_target,
-                     d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.stop_strain_share, d.record_every);
+                     d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.stop_strain_share, d.record_every) +
+         (d.test == LabTest::biaxial && d.confinement == Confinement::membrane ? fmt::format("; membrane strips x{}", d.membrane_strip) : "");
 }
 
 // One test into dir; returns its summary. It writes dir/checkpoint.bin every minute and when
@@ -280,6 +283,8 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
   if (kept.value("platen_velocity_m_s", 0.0) != o.platen_velocity)
     refuse("platen_velocity_m_s", fmt::format("{} m/s", kept.value("platen_velocity_m_s", 0.0)), fmt::format("{} m/s", o.platen_velocity));
   if (kept.value("loading", std::string("fixed")) != o.loading) refuse("loading", kept.value("loading", std::string("fixed")), o.loading);
+  if (const auto c = summary_confinement(kept); kept.value("test", std::string()) == "biaxial" && c != o.confinement)
+    refuse("confinement", c, o.confinement);
   if (const double share = summary_stop_strain_share(kept); share != o.stop_strain_share)
     refuse("stop_strain_share", fmt::format("{}", share), fmt::format("{}", o.stop_strain_share));
   if (o.loading == "adaptive") {
@@ -451,6 +456,11 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
   c->add_option("--stop-strain-share", o.stop_strain_share,
                 "post-peak stop only once the axial strain is past the peak's by this share of it (a slip drop that recovers is not failure)")
+      ->capture_default_str();
+  c->add_option("--confinement", o.confinement,
+                "biaxial: walls (two rigid servo walls, PFC's standard) or membrane (sigma3 as forces on the outermost "
+                "particles of strips one particle diameter high: the sides may bulge and spall)")
+      ->check(CLI::IsMember({"walls", "membrane"}))
       ->capture_default_str();
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,
                 "a checkpoint (OUT/checkpoint.bin) every this many steps too, besides once a minute");

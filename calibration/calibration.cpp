@@ -143,18 +143,23 @@ std::string test_name(const Target& t) {
 
 namespace {
 
+const char* confinement_name(const CalibrationDef& def) {
+  return def.confinement == dem::Confinement::membrane ? "membrane" : "walls";
+}
+
 struct TestNeed {
   std::string name;  // tension | ucs | biaxial_<s3>MPa
   dem::LabDef def;
 };
 
-std::vector<TestNeed> tests_for(const std::vector<Target>& targets) {
+std::vector<TestNeed> tests_for(const std::vector<Target>& targets, dem::Confinement confinement) {
   std::vector<TestNeed> need;
   auto add = [&](const std::string& name, dem::LabTest t, double s3) {
     if (std::any_of(need.begin(), need.end(), [&](const TestNeed& n) { return n.name == name; })) return;
     dem::LabDef d;
     d.test = t;
     d.sigma3 = s3 * 1e6;
+    d.confinement = confinement;
     need.push_back({name, d});
   };
   for (const auto& t : targets) {
@@ -262,7 +267,7 @@ const json& measured_strength(const json& summary, const dem::LabDef& def, bool 
 std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<std::vector<double>>& points,
                                  std::size_t first_index, const std::string& kind, const fs::path& specimens,
                                  unsigned first_seed, unsigned n_seeds, double W, double H) {
-  const auto need = tests_for(def.targets);
+  const auto need = tests_for(def.targets, def.confinement);
   const bool per_point = specimens_per_point(def);
   auto point_dir = [&](std::size_t p) {
     // A confirmation may be rerun at another size into the same --out: its folder names the size.
@@ -302,6 +307,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           // the strain condition may have stopped at a slip drop).
                           if (kept && kept->value("material", std::string()) == m.file &&
                               dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share &&
+                              (need[t].def.test != dem::LabTest::biaxial || dem::summary_confinement(*kept) == confinement_name(def)) &&
                               (!def.crack_data || fs::exists(dir / "cracks.dat"))) {
                             ++n_kept;
                             return measured_strength(*kept, need[t].def, def.strength_at_strain_limit).dump();
@@ -310,7 +316,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           auto w = dem::build_world(spec, m);
                           make_output_folder(dir);
                           // A point's folder is named by its index: a checkpoint of another material there is stale.
-                          const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name, 0, 60, true};
+                          const dem::LabCheckpoint cp{dir / "checkpoint.bin", m.file + " | " + need[t].name + (def.confinement == dem::Confinement::membrane ? " | membrane" : ""), 0, 60, true};
                           const auto r = dem::run_lab_test(w, need[t].def, {}, def.stop, cp);
                           if (r.interrupted) throw Interrupted("interrupted");
                           auto summary = dem::lab_summary(r, spec, m.file);
@@ -467,7 +473,7 @@ Calibration calibrate(const CalibrationDef& def) {
   make_specimens(def, def.out / "specimens", 1, def.seeds, def.width, def.height, def.overrides);
   std::vector<std::vector<double>> design;
   for (const auto& u : fitting::sobol_unit(n0, d)) design.push_back(values_of(b, u));
-  say(def, fmt::format("design: {} points x {} seed(s) x {} test(s)", n0, def.seeds, tests_for(def.targets).size()));
+  say(def, fmt::format("design: {} points x {} seed(s) x {} test(s)", n0, def.seeds, tests_for(def.targets, def.confinement).size()));
   c.evaluations = evaluate(def, design, 0, "design", def.out / "specimens", 1, def.seeds, def.width, def.height);
   auto pick_best = [&] {
     c.best.reset();
@@ -615,7 +621,7 @@ void write_calibration(const Calibration& c) {
                  {"targets", targets},
                  {"free", free},
                  {"search", {{"budget", def.budget}, {"used", c.evaluations.size()}, {"seeds", def.seeds},
-                             {"specimen_mm", {def.width * 1e3, def.height * 1e3}}}},
+                             {"specimen_mm", {def.width * 1e3, def.height * 1e3}}, {"confinement", confinement_name(def)}}},
                  {"result", evaluation_json(best, def)},
                  {"met", c.met},
                  {"calibrated_overrides", c.overrides},

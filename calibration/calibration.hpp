@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/lab/lab.hpp"
 #include "dem/lab/material.hpp"
 #include "rockmass/lab_data.hpp"
 
@@ -103,6 +104,7 @@ struct CalibrationDef {
   unsigned confirm_seeds = 3;                // other seeds for the confirmation
   double confirm_width = 0, confirm_height = 0;  // 0: the search size
   int jobs = 0;                              // tests at a time (0: the cores)
+  dem::Confinement confinement = dem::Confinement::walls;  // of the biaxial tests (dem/lab/lab.hpp)
   // A compression test still hardening at the strain limit (a ductile specimen): true reads its
   // strength there, the largest stress within the limit, as a lab does; false fails the point.
   bool strength_at_strain_limit = false;

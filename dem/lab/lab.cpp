@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "dem/lab/gauge.hpp"
+#include "dem/lab/membrane.hpp"
 #include "dem/lab/servo.hpp"
 #include "common/files.hpp"
 #include "common/output_files.hpp"
@@ -82,6 +83,18 @@ double mid_width(const World& w, double y_mid, double half_band) {
   return hi - lo;
 }
 
+bool membrane(const LabDef& def) { return def.test == LabTest::biaxial && def.confinement == Confinement::membrane; }
+
+// The membrane's strip height: membrane_strip x the mean diameter of the free particles [m].
+double membrane_strip_height(const World& w, const LabDef& def) {
+  const auto& p = w.particles;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    if (p.kind[q] == ParticleKind::free) sum += 2 * p.radius[q], ++n;
+  return def.membrane_strip * sum / static_cast<double>(std::max<std::size_t>(n, 1));
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- stages
@@ -100,6 +113,13 @@ struct Rig {
   std::vector<ServoWall> lateral;    // biaxial
   double platen_gap(const World& w) const { return w.walls.y0[top] - w.walls.y0[bottom]; }
   double lateral_gap(const World& w) const { return w.walls.x0[lateral[0].wall] - w.walls.x0[lateral[1].wall]; }
+  // The width the axial stress and the lateral strain are read on: between the walls, or the
+  // middle third's outline (UCS and the membrane).
+  double width(const World& w) const { return lateral.empty() ? mid_width(w, y_mid, band) : lateral_gap(w); }
+  // The membrane's forces for the next step [N], on the height between the platens.
+  MembraneLoad load_membrane(World& w, const LabDef& def, double strip) const {
+    return apply_membrane(w, def.sigma3, w.walls.y0[bottom], w.walls.y0[top], strip, t);
+  }
 };
 
 // Progress and interruption, shared by the stages.
@@ -122,6 +142,7 @@ void validate(const LabDef& def) {
   require_range(def.strain_limit, 1e-6, 0.5, "strain_limit");
   if (def.test == LabTest::biaxial) require_positive(def.sigma3, "sigma3_MPa");
   if (def.stop_fraction) require_range(*def.stop_fraction, 0, 1, "stop_fraction");
+  require_range(def.membrane_strip, 0.5, 10, "membrane_strip");
   if (def.record_every < 1) throw_input_error("", 0, "record_every", "must be at least 1, got {}", def.record_every);
   if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
   if (def.stop_records < 1) throw_input_error("", 0, "stop_records", "must be at least 1, got {}", def.stop_records);
@@ -152,7 +173,7 @@ Rig set_up_boundaries(World& w, const LabDef& def) {
     g.bottom = add_wall(w, b0.x0 - m, b0.y0, b0.x1 + m, b0.y0, 0, 0, kw, 0, 0);
     g.top = add_wall(w, b0.x1 + m, b0.y1, b0.x0 - m, b0.y1, 0, 0, kw, 0, 0);
   }
-  if (def.test == LabTest::biaxial) {
+  if (def.test == LabTest::biaxial && def.confinement == Confinement::walls) {
     const double m = def.lateral_overhang * g.H0;  // cover the specimen as it shortens and bulges
     const auto right = add_wall(w, b0.x1, b0.y0 - m, b0.x1, b0.y1 + m, 0, 0, kw, 0, 0);
     const auto left = add_wall(w, b0.x0, b0.y1 + m, b0.x0, b0.y0 - m, 0, 0, kw, 0, 0);
@@ -302,7 +323,8 @@ struct Checkpointer {
   }
 };
 
-// Stage 2 (biaxial): all four walls servo-controlled until the specimen holds sigma3.
+// Stage 2 (biaxial): all four walls servo-controlled (or the platens and the membrane) until the
+// specimen holds sigma3.
 void isotropic_stage(World& w, LabState& st, const LabDef& def, Monitor& mon, Checkpointer& cp) {
   const auto& g = st.rig;
   if (st.servo_all.empty()) {
@@ -312,9 +334,11 @@ void isotropic_stage(World& w, LabState& st, const LabDef& def, Monitor& mon, Ch
     st.servo_all.push_back({g.top, 0, -1, def.sigma3, g.W0, def.servo_alpha, def.isotropic_speed_factor * def.platen_velocity * dt});
   }
   auto& all = st.servo_all;
+  const double strip = membrane(def) ? membrane_strip_height(w, def) : 0;
   for (; st.iso_k < def.isotropic_max_steps && st.within < def.isotropic_settle_steps; ++st.iso_k) {
-    for (auto& s : all) s.length = (s.wall == g.bottom || s.wall == g.top) ? g.lateral_gap(w) : g.platen_gap(w);
+    for (auto& s : all) s.length = (s.wall == g.bottom || s.wall == g.top) ? g.width(w) : g.platen_gap(w);
     apply_servo(w, all);
+    if (strip > 0) g.load_membrane(w, def, strip);
     step(w);
     st.within = servo_error(w, all) < def.isotropic_tolerance ? st.within + 1 : 0;
     if (mon.stopped()) {
@@ -349,11 +373,14 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
     st.load0 = w.step;
     st.t_load0 = w.time;
     st.H_ref = def.test == LabTest::tension ? g.H0 : g.platen_gap(w);
-    st.W_ref = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
+    st.W_ref = g.width(w);
     st.L_grip = g.H0 * (1 - 2 * def.grip_fraction);
     st.gauge = place_gauge(w.particles, g.box.x0, g.box.y0, g.box.x1, g.box.y1);
     st.speed = PlatenSpeed::start(def);
   }
+
+  const double strip = membrane(def) ? membrane_strip_height(w, def) : 0;
+  MembraneLoad membrane_load;  // the last step's
 
   auto record = [&] {
     LabRecord rec;
@@ -369,14 +396,16 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       rec.axial_strain = -st.pulled / st.L_grip;
       width = mid_width(w, g.y_mid, g.band);
     } else {
-      width = def.test == LabTest::biaxial ? g.lateral_gap(w) : mid_width(w, g.y_mid, g.band);
+      width = g.width(w);
       rec.axial_stress =
           0.5 * (w.walls.fy[g.top] - w.walls.fy[g.bottom]) / ((def.test == LabTest::biaxial ? width : g.W0) * g.t);
       rec.axial_strain = (st.H_ref - g.platen_gap(w)) / st.H_ref;
       rec.platen_imbalance = imbalance(w.walls.fy[g.top], w.walls.fy[g.bottom]);
-      if (def.test == LabTest::biaxial)
-        rec.lateral_stress =
-            0.5 * (wall_normal_force(w, g.lateral[0]) + wall_normal_force(w, g.lateral[1])) / (g.platen_gap(w) * g.t);
+      if (def.test == LabTest::biaxial) {
+        const double F = strip > 0 ? membrane_load.left + membrane_load.right
+                                   : wall_normal_force(w, g.lateral[0]) + wall_normal_force(w, g.lateral[1]);
+        rec.lateral_stress = 0.5 * F / (g.platen_gap(w) * g.t);
+      }
     }
     rec.lateral_strain = -(width - st.W_ref) / st.W_ref;
     rec.volumetric_strain = rec.axial_strain + rec.lateral_strain;
@@ -404,6 +433,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       for (auto& s : g.lateral) s.length = g.platen_gap(w);
       apply_servo(w, g.lateral);
     }
+    if (strip > 0) membrane_load = g.load_membrane(w, def, strip);
     step(w);
     if ((k + 1) % def.record_every != 0) continue;
 

@@ -1,6 +1,7 @@
 #pragma once
 // Virtual laboratory tests on a specimen world (spec 5): direct tension, uniaxial compression
-// (UCS) and biaxial ("triaxial" in 2D) compression with servo-controlled lateral walls.
+// (UCS) and biaxial ("triaxial" in 2D) compression with servo-controlled lateral walls or a
+// flexible membrane.
 // Real density, automatic timestep, local damping; platens (or grips) move at a constant speed
 // after a short ramp; the test stops past the peak at a fraction of it (tension 0.5, UCS 0.8,
 // biaxial 0.9, as Bahrani et al.'s Figure 11) or at a strain limit. LabDef holds every setting.
@@ -27,6 +28,9 @@ enum class LabTest { tension, ucs, biaxial };
 // quasi-static by a measured criterion (PFC's unbalanced-force ratio), between platen_velocity
 // and fast_factor times it (see LabDef).
 enum class Loading { fixed, adaptive };
+// How a biaxial test confines its specimen: two rigid servo walls (PFC's standard), or a flexible
+// membrane, sigma3 as forces on the outermost particles (membrane.hpp).
+enum class Confinement { walls, membrane };
 const char* lab_test_name(LabTest t);
 
 // A virtual test and its settings. Every number the test uses is here, with its unit; the
@@ -34,6 +38,8 @@ const char* lab_test_name(LabTest t);
 struct LabDef {
   LabTest test = LabTest::ucs;
   double sigma3 = 0;                  // biaxial confinement [Pa]
+  Confinement confinement = Confinement::walls;  // biaxial only
+  double membrane_strip = 1.0;        // membrane: strip height, x the mean particle diameter [-]
   // loading
   Loading loading = Loading::adaptive;
   double platen_velocity = 0.0125;    // each platen or grip [m/s]: fixed, the speed; adaptive, the slowest (the

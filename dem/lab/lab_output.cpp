@@ -81,6 +81,8 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
           {"stop_strain_share", r.def.stop_strain_share},
+          {"confinement", r.def.test != LabTest::biaxial ? nlohmann::json()
+                          : r.def.confinement == Confinement::membrane ? nlohmann::json("membrane") : nlohmann::json("walls")},
           {"interrupted", r.interrupted},
           {"steps", r.steps},
           {"dt_s", r.dt},
@@ -97,6 +99,11 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
 nlohmann::json load_lab_summary(const std::filesystem::path& file) { return read_json_file(file, "test summary"); }
 
 double summary_stop_strain_share(const nlohmann::json& summary) { return summary.value("stop_strain_share", 0.0); }
+
+std::string summary_confinement(const nlohmann::json& summary) {
+  const auto c = summary.find("confinement");
+  return c != summary.end() && c->is_string() ? c->get<std::string>() : "walls";  // before the membrane: walls
+}
 
 double summary_cracking_factor(const nlohmann::json& summary) {
   const auto f = summary.find("cracking_factor");

@@ -22,6 +22,8 @@ nlohmann::json load_lab_summary(const std::filesystem::path& file);
 // The post-peak stop rule's strain share a summary's test ended by; summaries from before the
 // strain condition carry none: 0.
 double summary_stop_strain_share(const nlohmann::json& summary);
+// "walls" or "membrane" (a summary from before the membrane, or of a UCS or tension test: "walls").
+std::string summary_confinement(const nlohmann::json& summary);
 // The cracking cap of an adaptive test's summary (x its platen velocity); one written before the
 // cap loaded at up to its fast_factor throughout.
 double summary_cracking_factor(const nlohmann::json& summary);

@@ -234,6 +234,7 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
       // another specimen size (issue 14's probe, item 6: the header claimed the new size)
       {resized_suite + " --force", "kept run used 4 x 10 mm, this suite 4 x 12 mm"},
       {suite + " --force --stop-strain-share 0", "kept run used 0.2, this suite 0"},  // another post-peak rule
+      {suite + " --force --confinement membrane", "kept run used walls, this suite membrane"},  // another lateral boundary
       {suite + " --force --cracking-factor 4", "cracking_factor"},  // a cracking cap (the kept ones had none)
       {suite + " --force --cracking-factor 9", "--cracking-factor"},
   };
@@ -243,6 +244,17 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
     CHECK(rerun.code == 1);
     CHECK(rerun.out.find(message) != std::string::npos);
   }
+  // Under the membrane a biaxial test says so in its summary; the UCS has no lateral boundary to name.
+  const auto membrane = gbmlab("dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+                               "--sigma3-MPa 0,4 --seeds 1 --no-plot --confinement membrane --out " + (dir / "membrane").string());
+  REQUIRE(membrane.code == 0);
+  const auto summary_of = [&](const char* test) {
+    std::ifstream f(dir / "membrane" / "seed1" / test / "summary.json");
+    return nlohmann::json::parse(f);
+  };
+  CHECK(summary_of("biaxial_4MPa")["confinement"] == "membrane");
+  CHECK(summary_of("biaxial_4MPa")["sigma3_measured_MPa"].get<double>() == approx(4).epsilon(1e-5));
+  CHECK(summary_of("ucs")["confinement"].is_null());
   CHECK(gbmlab("dem test --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --test shear --out " +
                (dir / "bad").string()).code == 2);
   // Every dem command prints JSON on request: here the suite's rows.

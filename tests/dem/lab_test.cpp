@@ -16,6 +16,7 @@
 
 #include "common/error.hpp"
 #include "dem/lab/lab.hpp"
+#include "dem/lab/membrane.hpp"
 #include "dem/lab/specimen.hpp"
 #include "dem/engine/step.hpp"
 
@@ -200,6 +201,56 @@ TEST_CASE("lab: the lateral servo holds sigma3 within 2 % through a biaxial test
   CHECK(r.sigma3_mean == approx(5e6).epsilon(0.01));
   CHECK(r.sigma3_worst_error < 0.02);
   CHECK(r.peak_stress > 0);
+}
+
+TEST_CASE("membrane: each side carries sigma3 t H on its outermost particle per strip, inwards, nothing inside") {
+  // A 6-wide grid of disks, 10 rows of 1 mm pitch, one row missing, and a loose disk left of row 0.
+  World w;
+  const double R = 0.5e-3, t = 1;
+  for (int r = 0; r < 10; ++r)
+    for (int c = 0; c < 6; ++c)
+      if (r != 6) add_particle(w, R + 2 * R * c, R + 2 * R * r, R, 2700);
+  const auto loose = add_particle(w, -3 * R, R, R, 2700);
+  const auto fixed = add_particle(w, 20 * R, 3 * R, R, 2700);  // a driven particle is never loaded
+  prescribe_velocity(w, fixed, 0, 0);
+  apply_force(w, 0, 5.0, 7.0);  // an earlier force is replaced, not added to
+  const double sigma3 = 10e6, H = 10e-3;
+  const auto load = apply_membrane(w, sigma3, 0, H, 2 * R, t);
+  CHECK(load.strips == 10);
+  const double F = sigma3 * t * H / 10;
+  CHECK(load.left == approx(9 * F).epsilon(1e-12));  // the strip without particles carries nothing
+  CHECK(load.right == approx(load.left).epsilon(1e-12));
+  const auto& p = w.particles;
+  for (std::uint32_t q = 0; q < p.size(); ++q) {
+    CHECK(p.applied_fy[q] == 0);
+    const bool leftmost = (q == loose) || (q % 6 == 0 && q != 0 && q < loose), rightmost = q % 6 == 5 && q < loose;
+    if (leftmost) CHECK(p.applied_fx[q] == approx(F).epsilon(1e-12));
+    else if (rightmost) CHECK(p.applied_fx[q] == approx(-F).epsilon(1e-12));
+    else CHECK(p.applied_fx[q] == 0);
+  }
+}
+
+TEST_CASE("lab: a biaxial test under the membrane holds sigma3 exactly, has no lateral walls and is weaker than between rigid walls") {
+  auto walled = build_world(small_specimen(), intact());
+  auto membrane = walled;
+  LabDef L;
+  L.test = LabTest::biaxial;
+  L.sigma3 = 5e6;
+  const auto rigid = run_lab_test(walled, L);
+  L.confinement = Confinement::membrane;
+  const auto flexible = run_lab_test(membrane, L);
+  CHECK(membrane.walls.size() == 2);  // the platens only
+  CHECK(walled.walls.size() == 4);
+  // exact but for one step's platen travel: the forces are set on the height before the step
+  CHECK(flexible.sigma3_mean == approx(5e6).epsilon(1e-6));
+  CHECK(flexible.sigma3_worst_error < 1e-6);
+  CHECK(rigid.sigma3_worst_error > 1e-3);  // a servo's
+  CHECK(flexible.peak_confirmed);
+  CHECK(flexible.E == approx(rigid.E).epsilon(0.1));  // the same elastic specimen
+  // Rigid walls hold the sides straight, so the membrane's specimen is the weaker one.
+  CHECK(flexible.peak_stress < rigid.peak_stress);
+  // The width bulges: the lateral strain at the end is larger than between walls that only follow.
+  CHECK(flexible.records.back().lateral_strain < rigid.records.back().lateral_strain);
 }
 
 TEST_CASE("materials: the shipped calibrated granulated marble keeps the calibrated intact grains, and the intact one its search's packings") {
