@@ -663,10 +663,11 @@ void write_calibration(const Calibration& c) {
   }
   out.add("sensitivity.csv", sens);
   out.add("sensitivity.md", md);
-  std::string report = fmt::format("# Calibration of {}\n\n{} of a budget of {} evaluations ({} seed(s), {:g} x {:g} mm specimens), "
+  const bool membrane = def.confinement == dem::Confinement::membrane;
+  std::string report = fmt::format("# Calibration of {}\n\n{} of a budget of {} evaluations ({} seed(s), {:g} x {:g} mm specimens{}), "
                                    "{:.0f} s. Best: evaluation {} — targets {}met{}.\n\n",
                                    def.material.string(), c.evaluations.size(), def.budget, def.seeds, def.width * 1e3,
-                                   def.height * 1e3, c.wall_seconds, best.index, c.met ? "" : "not all ",
+                                   def.height * 1e3, membrane ? ", biaxial tests under the membrane" : "", c.wall_seconds, best.index, c.met ? "" : "not all ",
                                    c.confirmation.values.empty() ? ""
                                    : c.confirmed ? "; confirmed on fresh seeds"
                                                  : "; not confirmed on fresh seeds");
@@ -698,8 +699,9 @@ void write_calibration(const Calibration& c) {
   const double packed_with = dem::load_material(def.material, def.overrides).genesis_E_c;
   if (!per_point && dem::load_material(def.material, overrides).genesis_E_c != packed_with)
     overrides.push_back(fmt::format("contacts.genesis_E_c_Pa={}", packed_with));
-  out.add("calibrated.toml", fmt::format("# Calibrated by gbmlab dem calibrate from {} ({} evaluations{}).\n# Overrides: {}\n", def.material.string(),
-                                         c.evaluations.size(), c.confirmed ? ", confirmed on fresh seeds" : "", fmt::join(overrides, ", ")) +
+  out.add("calibrated.toml", fmt::format("# Calibrated by gbmlab dem calibrate from {} ({} evaluations{}).\n# Overrides: {}\n{}", def.material.string(),
+                                         c.evaluations.size(), c.confirmed ? ", confirmed on fresh seeds" : "", fmt::join(overrides, ", "),
+                                         membrane ? "# Its biaxial tests were confined by the membrane: run them with --confinement membrane.\n" : "") +
                                  dem::material_toml(def.material, overrides));
   out.commit();
 }
