@@ -267,6 +267,14 @@ TEST_CASE("materials: the shipped calibrated granulated marble keeps the calibra
   CHECK(i.genesis_E_c == intact().contact.E_c);     // packed as in the intact search
 }
 
+TEST_CASE("materials: the membrane-calibrated intact marble is its search's result with only sigma_b raised, packed as the search") {
+  const auto shipped = material_toml(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated_membrane.toml", {});
+  const auto searched = material_toml(GBMLAB_SOURCE_DIR "/reports/calibration/intact_membrane/calibrated.toml",
+                                      {"smooth_joint.sigma_b_Pa=6083000.0"});
+  CHECK(shipped == searched);
+  CHECK(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated_membrane.toml").genesis_E_c == intact().contact.E_c);
+}
+
 TEST_CASE("materials: the shipped files differ only in their smooth joints, bad files name the key and line") {
   const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml");
   CHECK(g.joint.stiffness_factor == 0.023);
