@@ -289,6 +289,7 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
   s->cal.width = def_.width, s->cal.height = def_.height;
   s->cal.seeds = def_.seeds;
   s->cal.jobs = def_.jobs;
+  s->cal.confinement = def_.confinement;
   s->cal.strength_at_strain_limit = true;
   s->cal.out = def_.out / "runs" / s->name;
   s->cal.stop = def_.stop;

@@ -106,6 +106,7 @@ struct DemModelDef {
   // points all run the model's seeds, so their spread is one draw of it however many points.
   unsigned scatter_seeds = 8;
   int jobs = 0;
+  dem::Confinement confinement = dem::Confinement::walls;  // of the biaxial tests
   std::filesystem::path out;                  // runs/ under it
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;

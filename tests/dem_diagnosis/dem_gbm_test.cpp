@@ -130,6 +130,21 @@ TEST_CASE("dem-gbm: trials cycle through the model's seed sets, each set its own
   CHECK(model_seed_first(7, 1, 4) == 1);  // one set: every trial on seeds 1-4
 }
 
+TEST_CASE("dem-gbm: with the membrane every biaxial run of the model is confined by the membrane") {
+  auto d = tiny("dem_gbm_membrane", {"boundary_friction"});
+  std::filesystem::remove_all(d.out);
+  d.responses = {{"sigma1_MPa@3", 0, 0, 3, "test"}};
+  d.confinement = dem::Confinement::membrane;
+  d.scatter_seeds = 2;  // the fewest: the model runs its null's design and scatter before any point
+  const DemGbmModel model(d);
+  const auto r = model.simulate(fitting::given_parameters(model), 1, 1, "membrane");
+  CHECK(r.at("sigma1_MPa@3") > 3);
+  const auto summary = dem::load_lab_summary(d.out / "runs" / "membrane" / "evaluations" / "e000" / "seed1" / "biaxial_3MPa" / "summary.json");
+  CHECK(summary.at("confinement") == "membrane");
+  const auto null = dem::load_lab_summary(d.out / "runs" / "null" / "evaluations" / "e000" / "seed1" / "biaxial_3MPa" / "summary.json");
+  CHECK(null.at("confinement") == "membrane");  // the design's runs too
+}
+
 TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error naming the file") {
   const auto lab = rockmass::parse_lab_csv(
       "test,sigma3_MPa,sigma1_MPa\ntension,-0.5,0\nucs,0,20\ntriaxial,1,30\ntriaxial,2,40\ntriaxial,5,60\ntriaxial,10,90\ntriaxial,20,120\n",
