@@ -380,7 +380,9 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
   }
 
   const double strip = membrane(def) ? membrane_strip_height(w, def) : 0;
-  MembraneLoad membrane_load;  // the last step's
+  // The load the last step carried; the first record (no loading step yet) reads the one the
+  // next step will carry, set again, to the same bits, before that step.
+  MembraneLoad membrane_load = strip > 0 ? g.load_membrane(w, def, strip) : MembraneLoad{};
 
   auto record = [&] {
     LabRecord rec;

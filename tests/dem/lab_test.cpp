@@ -245,6 +245,7 @@ TEST_CASE("lab: a biaxial test under the membrane holds sigma3 exactly, has no l
   CHECK(flexible.sigma3_mean == approx(5e6).epsilon(1e-6));
   CHECK(flexible.sigma3_worst_error < 1e-6);
   CHECK(rigid.sigma3_worst_error > 1e-3);  // a servo's
+  CHECK(flexible.records.front().lateral_stress == approx(5e6).epsilon(1e-6));  // from the first record on
   CHECK(flexible.peak_confirmed);
   CHECK(flexible.E == approx(rigid.E).epsilon(0.1));  // the same elastic specimen
   // Rigid walls hold the sides straight, so the membrane's specimen is the weaker one.
