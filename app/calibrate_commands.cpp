@@ -52,7 +52,7 @@ calibration::Calibration run_step(const CalibrateOptions& o, std::size_t k, cons
   def.budget = o.budget, def.design = o.design, def.seeds = o.seeds, def.confirm_seeds = o.confirm_seeds, def.jobs = o.jobs;
   std::tie(def.width, def.height) = parse_size_mm(o.size_mm, "--size-mm");
   if (!o.confirm_size_mm.empty()) std::tie(def.confirm_width, def.confirm_height) = parse_size_mm(o.confirm_size_mm, "--confirm-size-mm");
-  def.confinement = o.confinement == "membrane" ? dem::Confinement::membrane : dem::Confinement::walls;
+  def.confinement = confinement_of(o.confinement);
   def.out = out;
   def.stop = stop;
   def.log = [](const std::string& line) { fmt::print(stderr, "gbmlab calibrate: {}\n", line); };
@@ -128,9 +128,7 @@ void add_calibrate_command(CLI::App& dem) {
       ->capture_default_str();
   c->add_flag("--confined", o->confined, "take the file's triaxial rows as targets (default for step intact)");
   c->add_flag("--no-confined", o->no_confined, "leave them out (default for step granulated)");
-  c->add_option("--confinement", o->confinement, "the biaxial tests' lateral boundary: walls (rigid servo walls) or membrane")
-      ->check(CLI::IsMember({"walls", "membrane"}))
-      ->capture_default_str();
+  add_confinement_option(c, o->confinement);
   c->add_option("--jobs", o->jobs, "tests at a time, one thread each (default: the cores)");
   add_threads_option(c, o->threads);
   c->add_flag("--force", o->force, "replace a finished calibration's report (finished tests are kept)");

@@ -133,7 +133,7 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.stop_fraction = o.stop_fraction;
   require_range(o.stop_strain_share, 0, 10, "--stop-strain-share");
   d.stop_strain_share = o.stop_strain_share;
-  d.confinement = o.confinement == "membrane" ? Confinement::membrane : Confinement::walls;
+  d.confinement = confinement_of(o.confinement);
   return d;
 }
 
@@ -457,11 +457,7 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--stop-strain-share", o.stop_strain_share,
                 "post-peak stop only once the axial strain is past the peak's by this share of it (a slip drop that recovers is not failure)")
       ->capture_default_str();
-  c->add_option("--confinement", o.confinement,
-                "biaxial: walls (two rigid servo walls, PFC's standard) or membrane (sigma3 as forces on the outermost "
-                "particles of strips one particle diameter high: the sides may bulge and spall)")
-      ->check(CLI::IsMember({"walls", "membrane"}))
-      ->capture_default_str();
+  add_confinement_option(c, o.confinement);
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,
                 "a checkpoint (OUT/checkpoint.bin) every this many steps too, besides once a minute");
 }

@@ -56,7 +56,7 @@ dem_diagnosis::DemModelDef dem_model_def(const DemOptions& o, const std::vector<
   d.effects = effects;
   d.budget = o.budget, d.seeds = o.seeds, d.scatter_seeds = o.scatter_seeds, d.jobs = o.jobs;
   std::tie(d.width, d.height) = parse_size_mm(o.size_mm, "--size-mm");
-  d.confinement = o.confinement == "membrane" ? dem::Confinement::membrane : dem::Confinement::walls;
+  d.confinement = confinement_of(o.confinement);
   d.out = out;
   d.stop = stop;
   d.log = [](const std::string& line) { fmt::print(stderr, "gbmlab diagnose: {}\n", line); };
@@ -298,9 +298,7 @@ void add_dem_options(CLI::App* c, DemOptions& o, bool seeds_flag) {
       ->capture_default_str();
   c->add_option("--rounds", o.rounds, "dem-gbm: effects added at most (each round runs new designs)")->capture_default_str();
   c->add_option("--jobs", o.jobs, "dem-gbm: tests at a time, one thread each (default: the cores)");
-  c->add_option("--confinement", o.confinement, "dem-gbm: the biaxial tests' lateral boundary, walls or membrane")
-      ->check(CLI::IsMember({"walls", "membrane"}))
-      ->capture_default_str();
+  add_confinement_option(c, o.confinement, "dem-gbm: ");
 }
 
 }  // namespace

@@ -85,6 +85,18 @@ fitting::FitDef fit_def(const LossOptions& o) {
   return {.loss = *loss, .loss_scale = o.scale_MPa};
 }
 
+CLI::Option* add_confinement_option(CLI::App* c, std::string& confinement, const std::string& scope) {
+  return c->add_option("--confinement", confinement,
+                       scope + "biaxial tests between walls (two rigid servo walls, PFC's standard) or under a membrane (sigma3 "
+                               "as forces on the outermost particle of strips one particle diameter high: the sides may bulge and spall)")
+      ->check(CLI::IsMember({"walls", "membrane"}))
+      ->capture_default_str();
+}
+
+dem::Confinement confinement_of(const std::string& name) {
+  return name == "membrane" ? dem::Confinement::membrane : dem::Confinement::walls;
+}
+
 CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads) {
   return c->add_option("--threads", threads, "OpenMP threads, at most the cores (default: OMP_NUM_THREADS, else the idle cores)");
 }

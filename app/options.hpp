@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "dem/lab/lab.hpp"
 #include "fitting/least_squares.hpp"
 #include "rockmass/gsi.hpp"
 
@@ -52,6 +53,11 @@ struct LossOptions {
 };
 void add_loss_options(CLI::App* c, LossOptions& o, const std::string& scope);
 fitting::FitDef fit_def(const LossOptions& o);
+
+// --confinement walls|membrane: how a biaxial test confines its specimen (dem/lab/lab.hpp), kept
+// by name (summaries and kept runs are compared by it); scope prefixes the help ("dem-gbm: ").
+CLI::Option* add_confinement_option(CLI::App* c, std::string& confinement, const std::string& scope = "");
+dem::Confinement confinement_of(const std::string& name);
 
 // --threads N: OpenMP threads for this process, at most the cores there are (more only add
 // waiting; a warning says so). Unset: OMP_NUM_THREADS, else the cores not busy with other work.
