@@ -94,7 +94,7 @@ CLI::Option* add_confinement_option(CLI::App* c, std::string& confinement, const
 }
 
 dem::Confinement confinement_of(const std::string& name) {
-  return name == "membrane" ? dem::Confinement::membrane : dem::Confinement::walls;
+  return name == dem::confinement_name(dem::Confinement::membrane) ? dem::Confinement::membrane : dem::Confinement::walls;
 }
 
 CLI::Option* add_threads_option(CLI::App* c, std::optional<int>& threads) {

@@ -143,10 +143,6 @@ std::string test_name(const Target& t) {
 
 namespace {
 
-const char* confinement_name(const CalibrationDef& def) {
-  return def.confinement == dem::Confinement::membrane ? "membrane" : "walls";
-}
-
 struct TestNeed {
   std::string name;  // tension | ucs | biaxial_<s3>MPa
   dem::LabDef def;
@@ -307,7 +303,7 @@ std::vector<Evaluation> evaluate(const CalibrationDef& def, const std::vector<st
                           // the strain condition may have stopped at a slip drop).
                           if (kept && kept->value("material", std::string()) == m.file &&
                               dem::summary_stop_strain_share(*kept) == need[t].def.stop_strain_share &&
-                              (need[t].def.test != dem::LabTest::biaxial || dem::summary_confinement(*kept) == confinement_name(def)) &&
+                              (need[t].def.test != dem::LabTest::biaxial || dem::summary_confinement(*kept) == dem::confinement_name(def.confinement)) &&
                               (!def.crack_data || fs::exists(dir / "cracks.dat"))) {
                             ++n_kept;
                             return measured_strength(*kept, need[t].def, def.strength_at_strain_limit).dump();
@@ -621,7 +617,7 @@ void write_calibration(const Calibration& c) {
                  {"targets", targets},
                  {"free", free},
                  {"search", {{"budget", def.budget}, {"used", c.evaluations.size()}, {"seeds", def.seeds},
-                             {"specimen_mm", {def.width * 1e3, def.height * 1e3}}, {"confinement", confinement_name(def)}}},
+                             {"specimen_mm", {def.width * 1e3, def.height * 1e3}}, {"confinement", dem::confinement_name(def.confinement)}}},
                  {"result", evaluation_json(best, def)},
                  {"met", c.met},
                  {"calibrated_overrides", c.overrides},

@@ -18,6 +18,8 @@
 
 namespace gbmlab::dem {
 
+const char* confinement_name(Confinement c) { return c == Confinement::membrane ? "membrane" : "walls"; }
+
 const char* lab_test_name(LabTest t) {
   switch (t) {
     case LabTest::tension: return "tension";

@@ -32,6 +32,7 @@ enum class Loading { fixed, adaptive };
 // membrane, sigma3 as forces on the outermost particles (membrane.hpp).
 enum class Confinement { walls, membrane };
 const char* lab_test_name(LabTest t);
+const char* confinement_name(Confinement c);  // "walls" | "membrane", as summaries and options name it
 
 // A virtual test and its settings. Every number the test uses is here, with its unit; the
 // defaults are the ones the shipped results were made with.

@@ -81,8 +81,7 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
           {"stop_strain_share", r.def.stop_strain_share},
-          {"confinement", r.def.test != LabTest::biaxial ? nlohmann::json()
-                          : r.def.confinement == Confinement::membrane ? nlohmann::json("membrane") : nlohmann::json("walls")},
+          {"confinement", r.def.test == LabTest::biaxial ? nlohmann::json(confinement_name(r.def.confinement)) : nlohmann::json()},
           {"interrupted", r.interrupted},
           {"steps", r.steps},
           {"dt_s", r.dt},
@@ -102,7 +101,7 @@ double summary_stop_strain_share(const nlohmann::json& summary) { return summary
 
 std::string summary_confinement(const nlohmann::json& summary) {
   const auto c = summary.find("confinement");
-  return c != summary.end() && c->is_string() ? c->get<std::string>() : "walls";  // before the membrane: walls
+  return c != summary.end() && c->is_string() ? c->get<std::string>() : confinement_name(Confinement::walls);  // before the membrane
 }
 
 double summary_cracking_factor(const nlohmann::json& summary) {
