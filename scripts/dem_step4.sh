@@ -18,6 +18,10 @@
 #            friction at 0.25 and the paper's 0.5 (the grains not held: what caps the confined rows?).
 #            The base is the step4 or opening set's runs of the same size when they are there (the
 #            same material and specimens).
+#   dilation (default 10x25 mm, 2 seeds: 6 variants, ~10 min) the smooth joint's dilation angle psi
+#            with the sliding friction held at 35 deg (PFC's sj_da, shared/specs/rough-joint.md section 5:
+#            roughness as interlock, which gains strength only where the dilation is resisted), at
+#            psi 10, 20 and 40 deg, and at 40 deg with half or 80 % of the boundaries unbonded from the start.
 # VARIANTS (comma-separated, optional) runs only those; a set run without its base takes the base
 # rows of the step4 report of the same size.
 #   scripts/dem_step4.sh [SET] [SIZE_MM] [SEEDS] [VARIANTS]
@@ -29,8 +33,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 set_name=${1:-step4}
 case $set_name in
   step4) size=${2:-20x50}; seeds=${3:-3} ;;
-  opening|soft) size=${2:-10x25}; seeds=${3:-2} ;;
-  *) echo "scripts/dem_step4.sh: the set must be step4, opening or soft, got '$set_name'" >&2; exit 2 ;;
+  opening|soft|dilation) size=${2:-10x25}; seeds=${3:-2} ;;
+  *) echo "scripts/dem_step4.sh: the set must be step4, opening, soft or dilation, got '$set_name'" >&2; exit 2 ;;
 esac
 runs=runs/${set_name}_$size
 start=$(date +%s)
@@ -55,6 +59,15 @@ if [ "$set_name" = step4 ]; then
   # the same bits with any share (the share only sets how long the test goes on past it).
   suite f75_open50_g2um --stop-strain-share 1 --set smooth_joint.phi_b_deg=75 "${open50[@]}" \
     --set smooth_joint.aperture_m=2e-6
+elif [ "$set_name" = dilation ]; then
+  for other in step4 opening soft; do
+    if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi
+  done
+  [ -e "$runs/base" ] || suite base --tension
+  for psi in 10 20 40; do suite "psi$psi" --tension --set "smooth_joint.psi_deg=$psi"; done
+  # with boundaries unbonded from the start, more of them slide (and dilate) before the peak
+  suite dmg50_psi40 --tension "${open50[@]}" --set smooth_joint.psi_deg=40
+  suite dmg80_psi40 --tension --set smooth_joint.damage_fraction=0.8 --set smooth_joint.psi_deg=40
 elif [ "$set_name" = soft ]; then
   for other in step4 opening; do
     if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi

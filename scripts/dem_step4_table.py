@@ -23,7 +23,11 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "soft35_mu025": "soft boundaries, phi_b 35 deg, particle friction 0.07 -> 0.25",
             "soft75_mu025": "soft boundaries, phi_b 75 deg, particle friction 0.07 -> 0.25",
             "soft35_mu05": "soft boundaries, phi_b 35 deg, particle friction 0.07 -> 0.5",
-            "soft75_mu05": "soft boundaries, phi_b 75 deg, particle friction 0.07 -> 0.5"}
+            "soft75_mu05": "soft boundaries, phi_b 75 deg, particle friction 0.07 -> 0.5",
+            # the dilation set (scripts/dem_step4.sh dilation)
+            "psi10": "dilation psi 10 deg (sliding at tan 35 deg)", "psi20": "dilation psi 20 deg",
+            "psi40": "dilation psi 40 deg", "dmg50_psi40": "dilation psi 40 deg, half the boundaries unbonded",
+            "dmg80_psi40": "dilation psi 40 deg, 80 % of the boundaries unbonded"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
