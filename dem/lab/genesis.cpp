@@ -152,9 +152,14 @@ Packing pack_disks(const PackingDef& def, const std::function<double(std::uint64
       const double grow = std::min(std::max(0.0, gaps[q][2]) + 1e-6 * p.radius[q], 0.002 * p.radius[q]);
       if (p.radius[q] + grow < 1.2 * radii[q]) set_radius(w, q, p.radius[q] + grow);
     }
-    if (static_cast<double>(floaters) <= def.floater_fraction * static_cast<double>(radii.size()) ||
-        mean_stress() > def.floater_stress_cap * def.sigma0)
-      break;
+    if (static_cast<double>(floaters) <= def.floater_fraction * static_cast<double>(radii.size())) break;
+    // The stress read here is that of the previous pass's growth after only stage_steps of
+    // relaxation; the cap judges it once relaxed.
+    if (mean_stress() > def.floater_stress_cap * def.sigma0) {
+      relax(def.relax_steps);
+      if (mean_stress() > def.floater_stress_cap * def.sigma0) break;
+      continue;
+    }
     relax(def.stage_steps);
   }
   relax(def.relax_steps);  // the floaters' growth adds a little stress; shrinking it away would free them again
