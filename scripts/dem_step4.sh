@@ -45,6 +45,14 @@ suite() {
   "${GBMLAB:-build/gbmlab}" dem suite --material data/dem/marble_granulated_calibrated.toml --size-mm "$size" --seeds "$seeds" \
     --sigma3-MPa 0,3.5,10,35 --no-plot --force --out "$runs/$variant" "$@" 2> "$runs/$variant.log" > /dev/null
 }
+# The base of a set that has none of its own: another set's runs of the same size (the same material
+# and specimens), else run here.
+base_from() {
+  for other in "$@"; do
+    if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi
+  done
+  [ -e "$runs/base" ] || suite base --tension
+}
 open50=(--set smooth_joint.damage_fraction=0.5)
 mkdir -p "$runs"
 if [ "$set_name" = step4 ]; then
@@ -60,19 +68,13 @@ if [ "$set_name" = step4 ]; then
   suite f75_open50_g2um --stop-strain-share 1 --set smooth_joint.phi_b_deg=75 "${open50[@]}" \
     --set smooth_joint.aperture_m=2e-6
 elif [ "$set_name" = dilation ]; then
-  for other in step4 opening soft; do
-    if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi
-  done
-  [ -e "$runs/base" ] || suite base --tension
+  base_from step4 opening soft
   for psi in 10 20 40; do suite "psi$psi" --tension --set "smooth_joint.psi_deg=$psi"; done
   # with boundaries unbonded from the start, more of them slide (and dilate) before the peak
   suite dmg50_psi40 --tension "${open50[@]}" --set smooth_joint.psi_deg=40
   suite dmg80_psi40 --tension --set smooth_joint.damage_fraction=0.8 --set smooth_joint.psi_deg=40
 elif [ "$set_name" = soft ]; then
-  for other in step4 opening; do
-    if [ ! -e "$runs/base" ] && [ -d "runs/${other}_$size/base" ]; then ln -s "$PWD/runs/${other}_$size/base" "$runs/base"; fi
-  done
-  [ -e "$runs/base" ] || suite base --tension
+  base_from step4 opening
   soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)
   suite soft35 --tension "${soft[@]}"
   suite soft75 --tension "${soft[@]}" --set smooth_joint.phi_b_deg=75
