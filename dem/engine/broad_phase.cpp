@@ -1,6 +1,7 @@
 #include "dem/engine/broad_phase.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #ifdef _OPENMP
@@ -13,29 +14,35 @@ std::vector<std::uint64_t> candidate_pairs(std::span<const double> x, std::span<
                                            std::span<const double> radius, double skin) {
   const std::size_t n = x.size();
   if (n < 2) return {};
-  double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0], rmax = 0;
+  double xmin = x[0], ymin = y[0], rmax = 0;
+  for (std::size_t p = 0; p < n; ++p) xmin = std::min(xmin, x[p]), ymin = std::min(ymin, y[p]), rmax = std::max(rmax, radius[p]);
+  // Any pair within reach sits in the same or an adjacent cell. The cells are hashed into ~2N
+  // buckets, so that a disk shot far from the rest costs one bucket: a grid that spanned it
+  // would be huge, or so coarse that the broad phase turned O(N^2). A bucket may hold several
+  // cells; the distance test below keeps only true pairs, so the result is the grid's.
+  const double h = 2 * rmax + skin;
+  auto cell = [&](double v, double v0) {  // past 2^40 cells (or NaN): one far cell for all
+    const double c = (v - v0) / h;
+    return c < 0x1p40 ? static_cast<std::int64_t>(c) : std::int64_t{1} << 40;
+  };
+  int bits = 1;
+  while ((std::size_t{1} << bits) < 2 * n) ++bits;
+  auto bucket = [&](std::int64_t cx, std::int64_t cy) {
+    const auto k = static_cast<std::uint64_t>(cx) * 0x9e3779b97f4a7c15ull ^ static_cast<std::uint64_t>(cy) * 0xc2b2ae3d27d4eb4full;
+    return static_cast<std::uint32_t>(k >> (64 - bits));
+  };
+  const std::size_t buckets = std::size_t{1} << bits;
+  std::vector<std::int64_t> cx_of(n), cy_of(n);
+  std::vector<std::uint32_t> bucket_of(n), start(buckets + 1, 0), members(n);
   for (std::size_t p = 0; p < n; ++p) {
-    xmin = std::min(xmin, x[p]), xmax = std::max(xmax, x[p]);
-    ymin = std::min(ymin, y[p]), ymax = std::max(ymax, y[p]);
-    rmax = std::max(rmax, radius[p]);
+    cx_of[p] = cell(x[p], xmin), cy_of[p] = cell(y[p], ymin);
+    bucket_of[p] = bucket(cx_of[p], cy_of[p]);
+    ++start[bucket_of[p] + 1];
   }
-  // Any pair within reach sits in the same or an adjacent cell.
-  double h = 2 * rmax + skin;
-  auto cells_along = [&](double extent) { return std::floor(extent / h) + 1; };  // in double: any extent
-  // A few far-flung particles must not make the grid huge: coarsen until it has O(N) cells.
-  while (cells_along(xmax - xmin) * cells_along(ymax - ymin) > static_cast<double>(4 * n + 16)) h *= 2;
-  const auto nx = static_cast<std::size_t>(cells_along(xmax - xmin)), ny = static_cast<std::size_t>(cells_along(ymax - ymin));
-
-  std::vector<std::uint32_t> cell_of(n), start(nx * ny + 1, 0), members(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    const auto cx = static_cast<std::size_t>((x[p] - xmin) / h), cy = static_cast<std::size_t>((y[p] - ymin) / h);
-    cell_of[p] = static_cast<std::uint32_t>(std::min(cy, ny - 1) * nx + std::min(cx, nx - 1));
-    ++start[cell_of[p] + 1];
-  }
-  for (std::size_t c = 0; c < nx * ny; ++c) start[c + 1] += start[c];
+  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t p = 0; p < n; ++p) members[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
+    for (std::size_t p = 0; p < n; ++p) members[fill[bucket_of[p]]++] = static_cast<std::uint32_t>(p);
   }
 
   // Contiguous static chunks per thread, concatenated in thread order: sorted by i whatever the
@@ -55,16 +62,16 @@ std::vector<std::uint64_t> candidate_pairs(std::span<const double> x, std::span<
 #pragma omp for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
       near.clear();
-      const std::size_t cx = cell_of[p] % nx, cy = cell_of[p] / nx;
-      for (std::size_t gy = cy == 0 ? 0 : cy - 1; gy <= std::min(cy + 1, ny - 1); ++gy)
-        for (std::size_t gx = cx == 0 ? 0 : cx - 1; gx <= std::min(cx + 1, nx - 1); ++gx) {
-          const std::size_t c = gy * nx + gx;
-          for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
-            const std::uint32_t q = members[k];
-            if (q <= p) continue;
-            const double dx = x[q] - x[p], dy = y[q] - y[p], reach = radius[p] + radius[q] + skin;
-            if (dx * dx + dy * dy < reach * reach) near.push_back(q);
-          }
+      std::array<std::uint32_t, 9> around;
+      for (int k = 0; k < 9; ++k) around[static_cast<std::size_t>(k)] = bucket(cx_of[p] + k % 3 - 1, cy_of[p] + k / 3 - 1);
+      std::sort(around.begin(), around.end());
+      const auto last = std::unique(around.begin(), around.end());
+      for (auto b = around.begin(); b != last; ++b)
+        for (std::uint32_t k = start[*b]; k < start[*b + 1]; ++k) {
+          const std::uint32_t q = members[k];
+          if (q <= p) continue;
+          const double dx = x[q] - x[p], dy = y[q] - y[p], reach = radius[p] + radius[q] + skin;
+          if (dx * dx + dy * dy < reach * reach) near.push_back(q);
         }
       std::sort(near.begin(), near.end());
       for (std::uint32_t q : near) out.push_back(pair_key(static_cast<std::uint32_t>(p), q));
