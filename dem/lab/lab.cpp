@@ -453,8 +453,10 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       r.peak_strain = rec.axial_strain;
       r.cracks_at_peak = rec.cracks;
       st.past_peak = false;
-    } else if (st.peak > 0 && strength < def.post_peak_drop * st.peak && r.cracks_at_peak.total() > 0) {
-      st.past_peak = true;  // a real peak, with cracks: not a start-up fluctuation of an intact specimen
+    } else if (st.peak > 0 && strength < def.post_peak_drop * st.peak && rec.cracks.total() > 0) {
+      // A real peak: the drop came with cracks. A start-up fluctuation drops with none; a weak
+      // specimen can peak and break between two records (the peak's record without a crack).
+      st.past_peak = true;
     }
     st.speed.observe(def, k, rec.unbalanced_ratio, rec.cracks.total() > 0);
     if (mon.due()) {

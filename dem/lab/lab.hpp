@@ -62,7 +62,7 @@ struct LabDef {
   int unbalanced_records = 5;
   double speed_change = 0.25;         // [-]
   double strain_limit = 0.02;         // |axial strain| at which the test ends regardless [-]
-  // stop rule: past a confirmed peak (a record below post_peak_drop x peak, the peak with cracks:
+  // stop rule: past a confirmed peak (a record below post_peak_drop x peak, with cracks by then:
   // a start-up fluctuation is not a peak), stop below stop_fraction x peak
   std::optional<double> stop_fraction;  // [-]; default 0.5 tension, 0.8 UCS, 0.9 biaxial (Bahrani et al. Fig. 11)
   double post_peak_drop = 0.98;       // [-]
@@ -133,7 +133,7 @@ struct LabResult {
   double E_gauge = 0, nu_gauge = 0;  // the same secant read by the central gauges, as a lab reads them
   double crack_initiation_stress = 0;  // [Pa] axial stress when cracks first pass 1 % of those at peak
   CrackCounts cracks, cracks_at_peak;
-  bool peak_confirmed = false;       // the strength fell past post_peak_drop of a peak with cracks
+  bool peak_confirmed = false;       // the strength fell past post_peak_drop of the peak, with cracks
   double sigma3_mean = 0, sigma3_worst_error = 0;  // biaxial: measured confinement while loading [Pa], [-]
   std::int64_t steps = 0;
   double dt = 0, wall_seconds = 0;

@@ -442,6 +442,32 @@ TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a
   if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
 }
 
+TEST_CASE("lab: a weak specimen that peaks and breaks between two records is past its peak") {
+  // The calibrated granulated marble in tension (sigma_b 37 kPa) on this packing peaks at the
+  // first record, with no crack yet, and has broken by the next. The stop rule asked for cracks at
+  // the peak's record, so the test once ran on to the strain limit (682,800 steps).
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml");
+  SpecimenDef d;
+  d.width = 4e-3, d.height = 10e-3, d.seed = 1;
+  const auto specimen = make_specimen(m, d);
+  auto run = [&](int stop_records, double strain_limit) {
+    auto w = build_world(specimen, m);
+    LabDef L;
+    L.test = LabTest::tension;
+    L.stop_records = stop_records, L.strain_limit = strain_limit;
+    return run_lab_test(w, L);
+  };
+  const auto r = run(5, 0.02);
+  CHECK(r.stop_reason.find("post-peak") == 0);
+  CHECK(r.peak_confirmed);
+  CHECK(r.cracks_at_peak.total() == 0);  // the case: the peak's record has no crack
+  CHECK(r.cracks.total() > 10);
+  CHECK(r.steps < 5000);
+  const auto on = run(1000000, 2e-4);  // no post-peak stop: on to a strain limit
+  CHECK(on.stop_reason == "strain limit");
+  CHECK(on.peak_stress == r.peak_stress);
+}
+
 TEST_CASE("lab: the post-peak stop waits until the strain is a share past the peak's, the peak is the same bits") {
   // The stop rule decides where a test ends, never its dynamics: with or without the strain
   // condition the test is the same up to the earlier stop, so the peak and E are the same bits.
