@@ -276,6 +276,23 @@ TEST_CASE("materials: the membrane-calibrated intact marble is its search's resu
   CHECK(load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated_membrane.toml").genesis_E_c == intact().contact.E_c);
 }
 
+TEST_CASE("materials: the membrane pair's granulated marble is its search's result with only sigma_b raised, on the intact grains") {
+  const auto file = GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated_membrane.toml";
+  CHECK(material_toml(file, {}) ==
+        material_toml(GBMLAB_SOURCE_DIR "/reports/calibration/granulated_membrane_grains/calibrated.toml",
+                      {"smooth_joint.sigma_b_Pa=38310.0"}));
+  const auto g = load_material(file);
+  const auto i = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated_membrane.toml");
+  CHECK(g.bond.sigma_c == i.bond.sigma_c);  // the paper's step 3: only the boundaries change
+  CHECK(g.bond.cohesion == i.bond.cohesion);
+  CHECK(g.bond.E_bar == i.bond.E_bar);
+  CHECK(g.contact.E_c == i.contact.E_c);
+  CHECK(g.contact.mu == i.contact.mu);
+  CHECK(g.genesis_E_c == i.genesis_E_c);  // the same packings
+  CHECK(g.joint.phi_b_deg == 35.0);
+  CHECK(g.joint.sigma_b < 0.01 * i.joint.sigma_b);
+}
+
 TEST_CASE("materials: the shipped files differ only in their smooth joints, bad files name the key and line") {
   const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml");
   CHECK(g.joint.stiffness_factor == 0.023);
