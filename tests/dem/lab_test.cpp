@@ -45,6 +45,18 @@ Specimen tiny_specimen(std::uint64_t seed) {
   return make_specimen(intact(), d);
 }
 
+// A granulated material calibrated as the paper's step 3 on an intact one: the same grains, the
+// boundaries at the residual 35 deg and all but broken.
+void check_step3_pair(const MaterialDef& intact_m, const MaterialDef& granulated) {
+  CHECK(granulated.bond.sigma_c == intact_m.bond.sigma_c);
+  CHECK(granulated.bond.cohesion == intact_m.bond.cohesion);
+  CHECK(granulated.bond.E_bar == intact_m.bond.E_bar);
+  CHECK(granulated.contact.E_c == intact_m.contact.E_c);
+  CHECK(granulated.contact.mu == intact_m.contact.mu);
+  CHECK(granulated.joint.phi_b_deg == 35.0);
+  CHECK(granulated.joint.sigma_b < 0.01 * intact_m.joint.sigma_b);
+}
+
 std::filesystem::path fresh_folder(const char* name) {
   const auto dir = std::filesystem::temp_directory_path() / "gbmlab_tests" / name;
   std::filesystem::remove_all(dir);
@@ -257,13 +269,7 @@ TEST_CASE("lab: a biaxial test under the membrane holds sigma3 exactly, has no l
 TEST_CASE("materials: the shipped calibrated granulated marble keeps the calibrated intact grains, and the intact one its search's packings") {
   const auto i = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated.toml");
   const auto g = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml");
-  CHECK(g.bond.sigma_c == i.bond.sigma_c);  // the paper's step 3: only the boundaries change
-  CHECK(g.bond.cohesion == i.bond.cohesion);
-  CHECK(g.bond.E_bar == i.bond.E_bar);
-  CHECK(g.contact.E_c == i.contact.E_c);
-  CHECK(g.contact.mu == i.contact.mu);
-  CHECK(g.joint.phi_b_deg == 35.0);
-  CHECK(g.joint.sigma_b < 0.01 * i.joint.sigma_b);  // heat-granulated: boundaries all but broken
+  check_step3_pair(i, g);
   CHECK(i.contact.E_c != intact().contact.E_c);
   CHECK(i.genesis_E_c == intact().contact.E_c);     // packed as in the intact search
 }
@@ -283,14 +289,8 @@ TEST_CASE("materials: the membrane pair's granulated marble is its search's resu
                       {"smooth_joint.sigma_b_Pa=38310.0"}));
   const auto g = load_material(file);
   const auto i = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact_calibrated_membrane.toml");
-  CHECK(g.bond.sigma_c == i.bond.sigma_c);  // the paper's step 3: only the boundaries change
-  CHECK(g.bond.cohesion == i.bond.cohesion);
-  CHECK(g.bond.E_bar == i.bond.E_bar);
-  CHECK(g.contact.E_c == i.contact.E_c);
-  CHECK(g.contact.mu == i.contact.mu);
+  check_step3_pair(i, g);
   CHECK(g.genesis_E_c == i.genesis_E_c);  // the same packings
-  CHECK(g.joint.phi_b_deg == 35.0);
-  CHECK(g.joint.sigma_b < 0.01 * i.joint.sigma_b);
 }
 
 TEST_CASE("materials: the shipped files differ only in their smooth joints, bad files name the key and line") {
