@@ -15,7 +15,8 @@ std::vector<std::uint64_t> candidate_pairs(std::span<const double> x, std::span<
   const std::size_t n = x.size();
   if (n < 2) return {};
   double xmin = x[0], ymin = y[0], rmax = 0;
-  for (std::size_t p = 0; p < n; ++p) xmin = std::min(xmin, x[p]), ymin = std::min(ymin, y[p]), rmax = std::max(rmax, radius[p]);
+  for (std::size_t p = 0; p < n; ++p)
+    xmin = std::min(xmin, x[p]), ymin = std::min(ymin, y[p]), rmax = std::max(rmax, radius[p]);
   // Any pair within reach sits in the same or an adjacent cell. The cells are hashed into ~2N
   // buckets, so that a disk shot far from the rest costs one bucket: a grid that spanned it
   // would be huge, or so coarse that the broad phase turned O(N^2). A bucket may hold several

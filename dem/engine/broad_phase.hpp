@@ -1,7 +1,7 @@
 #pragma once
 // Broad phase: every particle pair whose gap is below a skin distance, found with a uniform cell
-// list, hashed, in O(N) however far a few particles stray. Pairs come out as (i << 32 | j) keys with i < j, sorted, so the result does not
-// depend on the thread count.
+// list, hashed, in O(N) however far a few particles stray. Pairs come out as (i << 32 | j) keys
+// with i < j, sorted, so the result does not depend on the thread count.
 #include <cstdint>
 #include <span>
 #include <vector>
