@@ -149,6 +149,7 @@ void validate(const LabDef& def) {
   if (def.ramp_steps < 1) throw_input_error("", 0, "ramp_steps", "must be at least 1, got {}", def.ramp_steps);
   if (def.stop_records < 1) throw_input_error("", 0, "stop_records", "must be at least 1, got {}", def.stop_records);
   require_range(def.stop_strain_share, 0, 10, "stop_strain_share");
+  require_range(def.stop_strain_floor, 0, 0.01, "stop_strain_floor");
   require_range(def.fast_factor, 1, 100, "fast_factor");
   if (def.cracking_factor) require_range(*def.cracking_factor, 1, def.fast_factor, "cracking_factor");
 }
@@ -369,6 +370,12 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
   auto& r = st.r;
   const double stop_fraction =
       def.stop_fraction.value_or(def.test == LabTest::tension ? 0.5 : def.test == LabTest::ucs ? 0.8 : 0.9);
+  // The axial strain a post-peak stop must reach: the share past the peak's, at least the floor
+  // (compression); (1 + share) x peak where the share decides, as before the floor.
+  const double floor = def.test == LabTest::tension ? 0.0 : def.stop_strain_floor;
+  const auto stop_strain = [&](double peak) {
+    return def.stop_strain_share * peak >= floor ? (1 + def.stop_strain_share) * peak : peak + floor;
+  };
   if (!st.loading_started) {
     st.loading_started = true;
     st.events0 = w.events.size();
@@ -466,10 +473,10 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
                     rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
     }
     st.below = st.past_peak && strength < stop_fraction * st.peak ? st.below + 1 : 0;
-    if (st.below >= def.stop_records &&
-        std::abs(rec.axial_strain) >= (1 + def.stop_strain_share) * std::abs(r.peak_strain)) {
+    if (st.below >= def.stop_records && std::abs(rec.axial_strain) >= stop_strain(std::abs(r.peak_strain))) {
       r.stop_reason = fmt::format("post-peak: strength below {} of the peak for {} records and {} of the peak strain",
-                                  stop_fraction, def.stop_records, def.stop_strain_share);
+                                  stop_fraction, def.stop_records, def.stop_strain_share) +
+                      (def.test == LabTest::tension ? "" : fmt::format(" (at least {})", def.stop_strain_floor));
       break;
     }
     if (std::abs(rec.axial_strain) >= def.strain_limit) {

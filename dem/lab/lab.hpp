@@ -70,8 +70,12 @@ struct LabDef {
   // stop_strain_share of the peak's: a slip burst that recovers is not failure, and near a peak the
   // adaptive loading slows to where 5 records are 2 % of the peak strain (a granulated specimen at
   // 35 MPa stopped so at a 5 MPa slip drop, 0.08 % strain, on its way to a peak of many times that)
+  // A compression test waits at least stop_strain_floor of strain past its peak: the share alone
+  // is too short for a peak at the start (a 10 x 25 mm UCS test with 80 % of its grain boundaries
+  // open peaked at 9e-6 strain while seating, and stopped there at 0.066 MPa).
   int stop_records = 5;
   double stop_strain_share = 0.2;     // [-]
+  double stop_strain_floor = 2e-4;    // [-]; compression tests only (a tension test peaks near 1e-4)
   int record_every = 200;             // steps between records
   // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]

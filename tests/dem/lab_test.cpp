@@ -510,6 +510,33 @@ TEST_CASE("lab: the post-peak stop waits until the strain is a share past the pe
   CHECK(with_strain.steps > records_only.steps);
 }
 
+TEST_CASE("lab: a compression test waits a strain floor past its peak, so a seating dip is no peak") {
+  // Boundaries opened by the heating (80 % of them, 0.5 um) close while the platens seat: this
+  // packing's deviator rose to 0.055 MPa at 6e-6 strain, dipped as the first bonded boundaries
+  // broke, and the share alone (0.2 of that strain) stopped the test there, in 2,000 steps.
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml",
+                               {"smooth_joint.phi_b_deg=75", "smooth_joint.damage_fraction=0.8", "smooth_joint.aperture_m=0.5e-6"});
+  SpecimenDef d;
+  d.width = 4e-3, d.height = 10e-3, d.seed = 3;
+  const auto specimen = make_specimen(m, d);
+  auto run_with_floor = [&](double floor) {
+    auto w = build_world(specimen, m);
+    LabDef L;
+    L.test = LabTest::ucs;
+    L.stop_strain_floor = floor;
+    return run_lab_test(w, L);
+  };
+  const auto share_only = run_with_floor(0);
+  const auto r = run_with_floor(LabDef{}.stop_strain_floor);
+  CHECK(share_only.peak_strain < 1e-5);  // the case
+  CHECK(share_only.peak_stress < 1e6);
+  REQUIRE(r.stop_reason.find("post-peak") == 0);
+  CHECK(r.peak_stress > 20e6);  // a UCS, not a seating dip
+  CHECK(std::abs(r.peak_strain) > 1e-3);
+  CHECK(std::abs(r.records.back().axial_strain) >= std::abs(r.peak_strain) + 2e-4);
+  CHECK_THROWS_AS(run_with_floor(-1e-4), gbmlab::InputError);
+}
+
 TEST_CASE("materials: heating damage leaves its fraction of grain boundaries unbonded, Weibull grains have mean-1 strengths of its spread") {
   auto damaged = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml", {"smooth_joint.damage_fraction=0.3"});
   const auto w = build_world(small_specimen(), damaged);

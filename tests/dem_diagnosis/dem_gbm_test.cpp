@@ -451,17 +451,19 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
           d.dem_final_responses.front(), " for ", measured_sigma_t, " MPa; RMS gap ", d.dem.before_MPa, " -> ", d.dem.after_MPa,
           " MPa (surrogates ", d.surrogate.before_MPa, " -> ", d.surrogate.after_MPa, ")");
 
-  // A refinement, forced (any miss is too large): the first pass is the diagnosis above to the bit,
-  // its fit joins the design, and the second pass's fit is run by the DEM in a folder of its own.
+  // A refinement, forced (any miss is too large): the first pass is the diagnosis above's first
+  // pass to the bit, its fit joins the design, and the second pass's fit is run by the DEM in a
+  // folder of its own.
   auto forced = dd;
   forced.refine_z = 0, forced.refinements = 1;
   const auto f = diagnose_dem_gbm(lab, forced);
   REQUIRE(f.refinements.size() == 1);
   const auto& first = f.refinements.front();
+  const auto& d_first = d.refinements.empty() ? d.final_check : d.refinements.front();
   CHECK(first.run == "confirm_final");
-  CHECK(first.values == d.diagnosis.final_fit.values);
-  CHECK(first.z == d.final_check.z);
-  CHECK(first.added == d.diagnosis.added);
+  CHECK(first.values == d_first.values);
+  CHECK(first.z == d_first.z);
+  CHECK(first.added == d_first.added);
   CHECK(f.final_check.run == "confirm_final_2");
   CHECK(f.final_check.values == f.diagnosis.final_fit.values);
   CHECK(f.final_check.values != first.values);
