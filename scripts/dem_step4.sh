@@ -18,6 +18,11 @@
 #            friction at 0.25 and the paper's 0.5 (the grains not held: what caps the confined rows?).
 #            The base is the step4 or opening set's runs of the same size when they are there (the
 #            same material and specimens).
+#   closure  (default 10x25 mm, 2 seeds: 5 variants, no tension test, ~10 min) the paper's 75 deg with
+#            boundaries the heating left open by less than the opening set's 2 um (0.25-1 um), on half
+#            or 80 % of them. These boundaries' kn is ~8e13 Pa/m, so a 2 um gap closes only at a joint
+#            stress of ~160 MPa, and the opening set's open boundaries stayed open in its confined
+#            tests; 0.25-1 um close at ~20-80 MPa, within the confined tests' stresses.
 #   dilation (default 10x25 mm, 2 seeds: 6 variants, ~10 min) the smooth joint's dilation angle psi
 #            with the sliding friction held at 35 deg (PFC's sj_da, shared/specs/rough-joint.md section 5:
 #            roughness as interlock, which gains strength only where the dilation is resisted), at
@@ -33,8 +38,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 set_name=${1:-step4}
 case $set_name in
   step4) size=${2:-20x50}; seeds=${3:-3} ;;
-  opening|soft|dilation) size=${2:-10x25}; seeds=${3:-2} ;;
-  *) echo "scripts/dem_step4.sh: the set must be step4, opening, soft or dilation, got '$set_name'" >&2; exit 2 ;;
+  opening|soft|dilation|closure) size=${2:-10x25}; seeds=${3:-2} ;;
+  *) echo "scripts/dem_step4.sh: the set must be step4, opening, soft, dilation or closure, got '$set_name'" >&2; exit 2 ;;
 esac
 runs=runs/${set_name}_$size
 start=$(date +%s)
@@ -73,6 +78,15 @@ elif [ "$set_name" = dilation ]; then
   # with boundaries unbonded from the start, more of them slide (and dilate) before the peak
   suite dmg50_psi40 --tension "${open50[@]}" --set smooth_joint.psi_deg=40
   suite dmg80_psi40 --tension --set smooth_joint.damage_fraction=0.8 --set smooth_joint.psi_deg=40
+elif [ "$set_name" = closure ]; then
+  base_from opening dilation
+  for open in 50 80; do
+    for gap in 0.25 0.5 1; do
+      [ "$open" = 80 ] && [ "$gap" = 0.25 ] && continue
+      suite "f75_dmg${open}_g${gap}um" --stop-strain-share 1 --set smooth_joint.phi_b_deg=75 \
+        --set "smooth_joint.damage_fraction=0.$open" --set "smooth_joint.aperture_m=${gap}e-6"
+    done
+  done
 elif [ "$set_name" = soft ]; then
   base_from step4 opening
   soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)

@@ -27,7 +27,14 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             # the dilation set (scripts/dem_step4.sh dilation)
             "psi10": "dilation psi 10 deg (sliding at tan 35 deg)", "psi20": "dilation psi 20 deg",
             "psi40": "dilation psi 40 deg", "dmg50_psi40": "dilation psi 40 deg, half the boundaries unbonded",
-            "dmg80_psi40": "dilation psi 40 deg, 80 % of the boundaries unbonded"}
+            "dmg80_psi40": "dilation psi 40 deg, 80 % of the boundaries unbonded",
+            # the closure set (scripts/dem_step4.sh closure)
+            **{f"f75_dmg{o}_g{g}um": f"phi_b 75 deg, {'half' if o == 50 else '80 %'} of the boundaries open by {g} um"
+               for o in (50, 80) for g in ("0.25", "0.5", "1")},
+            # at full size under the membrane, sigma_b raised to hold sigma_t (reports/dem_diagnosis/README.md)
+            "f75_dmg50_g1um_sb64": "phi_b 75 deg, half of the boundaries open by 1 um, sigma_b 38 -> 64 kPa",
+            "f75_dmg80_g1um_sb100": "phi_b 75 deg, 80 % of the boundaries open by 1 um, sigma_b 38 -> 100 kPa",
+            "f75_dmg80_g1um_sb165": "phi_b 75 deg, 80 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
