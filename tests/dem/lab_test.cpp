@@ -38,6 +38,13 @@ const Specimen& small_specimen() {
   return s;
 }
 
+// A 4 x 10 mm specimen of a material: the size of the golden and stop-rule tests.
+Specimen specimen_4x10(const MaterialDef& m, std::uint64_t seed) {
+  SpecimenDef d;
+  d.width = 4e-3, d.height = 10e-3, d.seed = seed;
+  return make_specimen(m, d);
+}
+
 // A 3 x 6 mm specimen (seconds per test) and an empty scratch folder, for the checkpoint tests.
 Specimen tiny_specimen(std::uint64_t seed) {
   SpecimenDef d;
@@ -177,9 +184,7 @@ TEST_CASE("overlay: inside a grain a parallel bond, across a boundary a smooth j
 
 TEST_CASE("lab: a small UCS test is deterministic for a seed and breaks mostly grain boundaries in tension") {
   auto run = [](std::uint64_t seed) {
-    SpecimenDef d;
-    d.width = 4e-3, d.height = 10e-3, d.seed = seed;
-    auto w = build_world(make_specimen(intact(), d), intact());
+    auto w = build_world(specimen_4x10(intact(), seed), intact());
     LabDef L;
     L.test = LabTest::ucs;
     L.loading = Loading::fixed, L.platen_velocity = 0.025;  // the golden test's settings
@@ -401,9 +406,7 @@ TEST_CASE("materials: with roughness every grain boundary is a rough joint with 
 
 TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E within 1 %, in fewer steps") {
   auto run = [](Loading loading, std::optional<double> cracking_factor = std::nullopt) {
-    SpecimenDef d;
-    d.width = 4e-3, d.height = 10e-3, d.seed = 7;
-    auto w = build_world(make_specimen(intact(), d), intact());
+    auto w = build_world(specimen_4x10(intact(), 7), intact());
     LabDef L;
     L.test = LabTest::ucs;
     L.loading = loading;
@@ -464,9 +467,7 @@ TEST_CASE("lab: a weak specimen that peaks and breaks between two records is pas
   // first record, with no crack yet, and has broken by the next. The stop rule asked for cracks at
   // the peak's record, so the test once ran on to the strain limit (682,800 steps).
   const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml");
-  SpecimenDef d;
-  d.width = 4e-3, d.height = 10e-3, d.seed = 1;
-  const auto specimen = make_specimen(m, d);
+  const auto specimen = specimen_4x10(m, 1);
   auto run = [&](int stop_records, double strain_limit) {
     auto w = build_world(specimen, m);
     LabDef L;
@@ -489,9 +490,7 @@ TEST_CASE("lab: the post-peak stop waits until the strain is a share past the pe
   // The stop rule decides where a test ends, never its dynamics: with or without the strain
   // condition the test is the same up to the earlier stop, so the peak and E are the same bits.
   const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml");
-  SpecimenDef d;
-  d.width = 4e-3, d.height = 10e-3, d.seed = 1;
-  const auto specimen = make_specimen(m, d);
+  const auto specimen = specimen_4x10(m, 1);
   auto run_with_share = [&](double share) {
     auto w = build_world(specimen, m);
     LabDef L;
@@ -516,9 +515,7 @@ TEST_CASE("lab: a compression test waits a strain floor past its peak, so a seat
   // broke, and the share alone (0.2 of that strain) stopped the test there, in 2,000 steps.
   const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml",
                                {"smooth_joint.phi_b_deg=75", "smooth_joint.damage_fraction=0.8", "smooth_joint.aperture_m=0.5e-6"});
-  SpecimenDef d;
-  d.width = 4e-3, d.height = 10e-3, d.seed = 3;
-  const auto specimen = make_specimen(m, d);
+  const auto specimen = specimen_4x10(m, 3);
   auto run_with_floor = [&](double floor) {
     auto w = build_world(specimen, m);
     LabDef L;
