@@ -75,7 +75,7 @@ struct LabDef {
   // open peaked at 9e-6 strain while seating, and stopped there at 0.066 MPa).
   int stop_records = 5;
   double stop_strain_share = 0.2;     // [-]
-  double stop_strain_floor = 2e-4;    // [-]; compression tests only (a tension test peaks near 1e-4)
+  double stop_strain_floor = 2e-4;    // [-]; compression tests only (tension tests peak below 1e-4 strain)
   int record_every = 200;             // steps between records
   // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]
