@@ -23,6 +23,12 @@
 #            or 80 % of them. These boundaries' kn is ~8e13 Pa/m, so a 2 um gap closes only at a joint
 #            stress of ~160 MPa, and the opening set's open boundaries stayed open in its confined
 #            tests; 0.25-1 um close at ~20-80 MPa, within the confined tests' stresses.
+#   closure_walls, closure_membrane (default 20x50 mm, 2 seeds: 2 variants each, ~25 min each) the
+#            closure set's choice at full size, sigma_b raised to hold sigma_t (open boundaries carry
+#            none): between walls 80 and 75 % open by 1 um; under the membrane
+#            (marble_granulated_calibrated_membrane.toml, --confinement membrane) half and 80 %. Their
+#            base and 75 deg rows are kept in the reports' rows.csv (from the step4 runs and
+#            reports/dem_diagnosis/step4_membrane_20x50/, the same specimens).
 #   dilation (default 10x25 mm, 2 seeds: 6 variants, ~10 min) the smooth joint's dilation angle psi
 #            with the sliding friction held at 35 deg (PFC's sj_da, shared/specs/rough-joint.md section 5:
 #            roughness as interlock, which gains strength only where the dilation is resisted), at
@@ -38,8 +44,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 set_name=${1:-step4}
 case $set_name in
   step4) size=${2:-20x50}; seeds=${3:-3} ;;
+  closure_walls|closure_membrane) size=${2:-20x50}; seeds=${3:-2} ;;
   opening|soft|dilation|closure) size=${2:-10x25}; seeds=${3:-2} ;;
-  *) echo "scripts/dem_step4.sh: the set must be step4, opening, soft, dilation or closure, got '$set_name'" >&2; exit 2 ;;
+  *) echo "scripts/dem_step4.sh: the set must be step4, opening, soft, dilation, closure, closure_walls or closure_membrane, got '$set_name'" >&2; exit 2 ;;
 esac
 runs=runs/${set_name}_$size
 start=$(date +%s)
@@ -47,7 +54,7 @@ only=${4:-}
 suite() {
   local variant=$1; shift
   [ -z "$only" ] || [[ ",$only," == *",$variant,"* ]] || return 0
-  "${GBMLAB:-build/gbmlab}" dem suite --material data/dem/marble_granulated_calibrated.toml --size-mm "$size" --seeds "$seeds" \
+  "${GBMLAB:-build/gbmlab}" dem suite --material "$material" --size-mm "$size" --seeds "$seeds" \
     --sigma3-MPa 0,3.5,10,35 --no-plot --force --out "$runs/$variant" "$@" 2> "$runs/$variant.log" > /dev/null
 }
 # The base of a set that has none of its own: another set's runs of the same size (the same material
@@ -58,7 +65,13 @@ base_from() {
   done
   [ -e "$runs/base" ] || suite base --tension
 }
+material=data/dem/marble_granulated_calibrated.toml
 open50=(--set smooth_joint.damage_fraction=0.5)
+open_1um() {  # open_1um PERCENT SHARE SIGMA_B_PA [SUITE ARGS...]: 75 deg, SHARE of the boundaries open by 1 um
+  local percent=$1 share=$2 sigma_b=$3; shift 3
+  suite "f75_dmg${percent}_g1um_sb$((sigma_b / 1000))" --tension --set smooth_joint.phi_b_deg=75 \
+    --set "smooth_joint.damage_fraction=$share" --set smooth_joint.aperture_m=1e-6 --set "smooth_joint.sigma_b_Pa=$sigma_b" "$@"
+}
 mkdir -p "$runs"
 if [ "$set_name" = step4 ]; then
   suite base --tension
@@ -87,6 +100,13 @@ elif [ "$set_name" = closure ]; then
         --set "smooth_joint.damage_fraction=0.$open" --set "smooth_joint.aperture_m=${gap}e-6"
     done
   done
+elif [ "$set_name" = closure_walls ]; then
+  open_1um 80 0.8 165000
+  open_1um 75 0.75 165000
+elif [ "$set_name" = closure_membrane ]; then
+  material=data/dem/marble_granulated_calibrated_membrane.toml
+  open_1um 50 0.5 64000 --confinement membrane
+  open_1um 80 0.8 100000 --confinement membrane
 elif [ "$set_name" = soft ]; then
   base_from step4 opening
   soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)
