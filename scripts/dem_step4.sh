@@ -67,10 +67,10 @@ base_from() {
 }
 material=data/dem/marble_granulated_calibrated.toml
 open50=(--set smooth_joint.damage_fraction=0.5)
-open_1um() {  # open_1um PERCENT SHARE SIGMA_B_PA [SUITE ARGS...]: 75 deg, SHARE of the boundaries open by 1 um
-  local percent=$1 share=$2 sigma_b=$3; shift 3
-  suite "f75_dmg${percent}_g1um_sb$((sigma_b / 1000))" --tension --set smooth_joint.phi_b_deg=75 \
-    --set "smooth_joint.damage_fraction=$share" --set smooth_joint.aperture_m=1e-6 --set "smooth_joint.sigma_b_Pa=$sigma_b" "$@"
+open_at_75() {  # open_at_75 PERCENT SHARE GAP_UM SIGMA_B_PA [SUITE ARGS...]: 75 deg, SHARE of the boundaries open by GAP
+  local percent=$1 share=$2 gap=$3 sigma_b=$4; shift 4
+  suite "f75_dmg${percent}_g${gap}um_sb$((sigma_b / 1000))" --tension --set smooth_joint.phi_b_deg=75 \
+    --set "smooth_joint.damage_fraction=$share" --set "smooth_joint.aperture_m=${gap}e-6" --set "smooth_joint.sigma_b_Pa=$sigma_b" "$@"
 }
 mkdir -p "$runs"
 if [ "$set_name" = step4 ]; then
@@ -101,12 +101,14 @@ elif [ "$set_name" = closure ]; then
     done
   done
 elif [ "$set_name" = closure_walls ]; then
-  open_1um 80 0.8 165000
-  open_1um 75 0.75 165000
+  open_at_75 80 0.8 1 165000
+  open_at_75 75 0.75 1 165000
 elif [ "$set_name" = closure_membrane ]; then
   material=data/dem/marble_granulated_calibrated_membrane.toml
-  open_1um 50 0.5 64000 --confinement membrane
-  open_1um 80 0.8 100000 --confinement membrane
+  open_at_75 50 0.5 1 64000 --confinement membrane
+  open_at_75 80 0.8 1 100000 --confinement membrane
+  # larger gaps stay open at sigma3 = 3.5 MPa, where 1 um overshoots, and close at 35 MPa
+  open_at_75 80 0.8 1.5 165000 --confinement membrane
 elif [ "$set_name" = soft ]; then
   base_from step4 opening
   soft=(--set smooth_joint.stiffness_factor=0.015 --set smooth_joint.c_b_Pa=13e6)

@@ -35,7 +35,8 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "f75_dmg50_g1um_sb64": "phi_b 75 deg, half of the boundaries open by 1 um, sigma_b 38 -> 64 kPa",
             "f75_dmg80_g1um_sb100": "phi_b 75 deg, 80 % of the boundaries open by 1 um, sigma_b 38 -> 100 kPa",
             "f75_dmg80_g1um_sb165": "phi_b 75 deg, 80 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa",
-            "f75_dmg75_g1um_sb165": "phi_b 75 deg, 75 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa"}
+            "f75_dmg75_g1um_sb165": "phi_b 75 deg, 75 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa",
+            "f75_dmg80_g1.5um_sb165": "phi_b 75 deg, 80 % of the boundaries open by 1.5 um, sigma_b 38 -> 165 kPa"}
 lab = {}
 for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
     key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
