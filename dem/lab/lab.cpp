@@ -372,7 +372,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       def.stop_fraction.value_or(def.test == LabTest::tension ? 0.5 : def.test == LabTest::ucs ? 0.8 : 0.9);
   // The axial strain a post-peak stop must reach: the share past the peak's, at least the floor
   // (compression); (1 + share) x peak where the share decides, as before the floor.
-  const double floor = def.test == LabTest::tension ? 0.0 : def.stop_strain_floor;
+  const double floor = def.post_peak_floor();
   const auto stop_strain = [&](double peak) {
     return def.stop_strain_share * peak >= floor ? (1 + def.stop_strain_share) * peak : peak + floor;
   };
@@ -476,7 +476,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
     if (st.below >= def.stop_records && std::abs(rec.axial_strain) >= stop_strain(std::abs(r.peak_strain))) {
       r.stop_reason = fmt::format("post-peak: strength below {} of the peak for {} records and {} of the peak strain",
                                   stop_fraction, def.stop_records, def.stop_strain_share) +
-                      (def.test == LabTest::tension ? "" : fmt::format(" (at least {})", def.stop_strain_floor));
+                      (def.test == LabTest::tension ? "" : fmt::format(" (at least {})", floor));
       break;
     }
     if (std::abs(rec.axial_strain) >= def.strain_limit) {

@@ -76,6 +76,7 @@ struct LabDef {
   int stop_records = 5;
   double stop_strain_share = 0.2;     // [-]
   double stop_strain_floor = 2e-4;    // [-]; compression tests only (tension tests peak below 1e-4 strain)
+  double post_peak_floor() const { return test == LabTest::tension ? 0.0 : stop_strain_floor; }  // this test's [-]
   int record_every = 200;             // steps between records
   // boundaries
   double grip_fraction = 0.1;         // tension: grip length as a share of the height [-]

@@ -81,7 +81,7 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"peak_confirmed", r.peak_confirmed},
           {"stop_reason", r.stop_reason},
           {"stop_strain_share", r.def.stop_strain_share},
-          {"stop_strain_floor", r.def.test == LabTest::tension ? 0.0 : r.def.stop_strain_floor},
+          {"stop_strain_floor", r.def.post_peak_floor()},
           {"confinement", r.def.test == LabTest::biaxial ? nlohmann::json(confinement_name(r.def.confinement)) : nlohmann::json()},
           {"interrupted", r.interrupted},
           {"steps", r.steps},
