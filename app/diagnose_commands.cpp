@@ -327,8 +327,9 @@ void add_diagnose_commands(CLI::App& app) {
             "Example: gbmlab diagnose --model hb-gsi --intact data/lab/wombeyan_intact.csv "
             "--measured data/lab/wombeyan_granulated.csv --out /tmp/diagnose\n"
             "Effects of dem-gbm: boundary_roughness (i_deg, log10_sigma_T_Pa), boundary_friction (phi_b_deg), boundary_damage "
-            "(damage_fraction), boundary_opening (open_fraction, aperture_m), grain_size (small_grain_fraction), "
-            "grain_heterogeneity (bond_strength_cv); grain_size and boundary_opening only when named. Base: --free keys "
+            "(damage_fraction), boundary_opening (open_fraction, aperture_m), boundary_closure (open_fraction, aperture_m, "
+            "phi_b_deg), grain_size (small_grain_fraction), grain_heterogeneity (bond_strength_cv); grain_size, "
+            "boundary_opening and boundary_closure only when named. Base: --free keys "
             "(default the boundaries' sigma_b_Pa and c_b_Pa), refitted in every model; every DEM run is kept in --out.\n"
             "Example: gbmlab diagnose --model dem-gbm --material data/dem/marble_granulated.toml --set "
             "smooth_joint.phi_b_deg=35 --measured data/lab/wombeyan_granulated.csv --size-mm 6x15 --out runs/dem_diagnosis");

@@ -68,8 +68,8 @@ bool confined(const fitting::Observation& o, double threshold_MPa) { return o.gr
 }  // namespace
 
 std::vector<std::string> effect_names() {
-  return {"boundary_roughness", "boundary_friction", "boundary_damage", "boundary_opening", "grain_size",
-          "grain_heterogeneity"};
+  return {"boundary_roughness", "boundary_friction", "boundary_damage", "boundary_opening", "boundary_closure",
+          "grain_size", "grain_heterogeneity"};
 }
 
 std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<std::string>& overrides,
@@ -79,14 +79,17 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
   for (const auto& n : names)
     if (std::find(all.begin(), all.end(), n) == all.end())
       throw_input_error("", 0, "--effects", "'{}' is not in the dem-gbm catalogue ({})", n, fmt::join(all, ", "));
-  // By default every effect but grain_size and boundary_opening, which are tried when asked for.
-  // grain_size's points cannot share specimens (new grains at every point), so its surrogate
-  // follows the packings' scatter and names itself on data with no effect (2 of 5 such trials,
-  // reports/dem_diagnosis/trials/). boundary_opening at a zero aperture is boundary_damage: by
-  // default the two would split the damage trials' namings between them.
+  // By default every effect but grain_size, boundary_opening and boundary_closure, which are tried
+  // when asked for. grain_size's points cannot share specimens (new grains at every point), so its
+  // surrogate follows the packings' scatter and names itself on data with no effect (2 of 5 such
+  // trials, reports/dem_diagnosis/trials/). boundary_opening at a zero aperture is boundary_damage,
+  // and boundary_closure holds both and boundary_friction: by default they would split the trials'
+  // namings between them.
+  const auto opt_in = [](const std::string& n) {
+    return n == "grain_size" || n == "boundary_opening" || n == "boundary_closure";
+  };
   const auto wanted = [&](const std::string& n) {
-    return names.empty() ? n != "grain_size" && n != "boundary_opening"
-                         : std::find(names.begin(), names.end(), n) != names.end();
+    return names.empty() ? !opt_in(n) : std::find(names.begin(), names.end(), n) != names.end();
   };
   auto refuse = [&](const std::string& effect, const std::string& why) {
     throw_input_error(m.file, 0, "--effects", "{} cannot apply to this material: {}", effect, why);
@@ -128,6 +131,25 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    "the specimen is soft and weak unconfined, while confinement closes them and their friction acts",
                    {{key("smooth_joint.damage_fraction", 0, 0.8), "open_fraction", "-", 0},
                     {key("smooth_joint.aperture_m", 0, 4e-6), "aperture_m", "m", 0}}});
+  }
+  if (wanted("boundary_closure")) {
+    if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
+      refuse("boundary_closure", "smooth_joint.damage_fraction or aperture_m is set already");
+    if (m.joint.roughness) refuse("boundary_closure", "rough boundaries slide at phi_r + i, not phi_b");
+    const double upper = std::min(phi_b + 45, 85.0);
+    if (upper - phi_b < 5) refuse("boundary_closure", fmt::format("phi_b = {} deg leaves no room above it", phi_b));
+    // Neither half alone: friction lifts the UCS with the confined rows, opening lowers them all
+    // (reports/dem_diagnosis/, 2026-12-24). Together the open share sets the UCS and the friction
+    // the confined rows. Gaps above ~2 um close only beyond ~160 MPa here, in no test.
+    out.push_back({"boundary_closure",
+                   "grain boundaries the heating opened, which confinement closes onto rough faces (open share, "
+                   "aperture, their friction once closed)",
+                   "a fraction of the grain boundaries starts unbonded and open: unconfined they carry nothing, so "
+                   "the specimen is soft and weak; confinement closes them and their faces interlock, sliding at a "
+                   "friction angle above the base (the paper's phi_r + i)",
+                   {{key("smooth_joint.damage_fraction", 0, 0.9), "open_fraction", "-", 0},
+                    {key("smooth_joint.aperture_m", 0, 2e-6), "aperture_m", "m", 0},
+                    {key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b}}});
   }
   if (wanted("grain_size")) {
     if (m.grain_diameters.size() != 2) refuse("grain_size", "it needs exactly two grain diameters");
@@ -752,6 +774,20 @@ std::size_t largest_candidate(const std::vector<DemEffect>& effects) {
   for (const auto& e : effects) k = std::max(k, e.parameters.size());
   return k;
 }
+
+// A later round adds an effect to the one named before it; two effects that set the same key
+// (boundary_damage, boundary_opening and boundary_closure all set damage_fraction) would override
+// each other there.
+void check_rounds(const std::vector<DemEffect>& effects, int max_rounds) {
+  if (max_rounds < 2) return;
+  std::map<std::string, std::string> setter;
+  for (const auto& e : effects)
+    for (const auto& p : e.parameters)
+      for (const auto& k : p.key.keys)
+        if (const auto [it, fresh] = setter.emplace(k, e.name); !fresh && it->second != e.name)
+          throw_input_error("", 0, "--effects", "{} and {} both set {}: with more than one round name only one of them",
+                            it->second, e.name, k);
+}
 }  // namespace
 
 DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef def) {
@@ -760,6 +796,7 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   out.observations = dem_observations(measured, def.max_confinements, &out.not_simulated);
   def.model.responses = responses_of(out.observations);
   const DemGbmModel model(def.model);  // every check before any run
+  check_rounds(model.catalogue(), def.diagnose.max_rounds);
   const std::size_t k = def.model.free.size() + largest_candidate(model.catalogue());
   if (out.observations.size() < k + 2)
     throw_input_error(measured.file, 0, "rows",
@@ -895,6 +932,7 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
     models.push_back(std::make_unique<DemGbmModel>(md));
   }
   const DemGbmModel& model = *models.front();
+  check_rounds(model.catalogue(), def.diagnose.max_rounds);
   const std::size_t k = md.free.size() + largest_candidate(model.catalogue());
   if (shape.size() < k + 2)
     throw_input_error("", 0, "--sigma3-MPa", "{} responses cannot discriminate {} parameters: give more confinements", shape.size(), k);

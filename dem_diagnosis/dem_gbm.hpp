@@ -44,6 +44,10 @@
 //   boundary_opening     boundaries the heating left unbonded and open: their fraction (0) and
 //                        aperture_m (0, up to 4 um); they carry load only once closed; not a
 //                        default candidate: at a zero aperture it is boundary_damage
+//   boundary_closure     boundaries the heating opened, closed by confinement onto rough faces:
+//                        open_fraction (0), aperture_m (0, up to 2 um) and their friction phi_b
+//                        (the base's) together; not a default candidate: it holds boundary_damage,
+//                        boundary_opening and boundary_friction
 //   grain_size           the number fraction of the smaller grains (the base's); not a default
 //                        candidate: its points cannot share specimens (new grains at each)
 //   grain_heterogeneity  intra-grain bond strengths x Weibull factors of mean 1: their coefficient
@@ -81,8 +85,8 @@ struct DemEffect {
 
 std::vector<std::string> effect_names();
 
-// The catalogue for a material, restricted to `names` (empty: every effect but grain_size and
-// boundary_opening). InputError for a name not in the catalogue or an effect the material cannot
+// The catalogue for a material, restricted to `names` (empty: every effect but grain_size,
+// boundary_opening and boundary_closure). InputError for a name not in the catalogue or an effect the material cannot
 // take (rough boundaries already, one grain size, heterogeneous bonds already, a friction with no
 // room above it, damaged boundaries already).
 std::vector<DemEffect> dem_effects(const std::filesystem::path& material, const std::vector<std::string>& overrides,

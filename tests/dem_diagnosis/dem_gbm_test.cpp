@@ -69,6 +69,10 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
             .find("set already") != std::string::npos);
   CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.damage_fraction=0.2"}, {"boundary_opening"}); })
             .find("set already") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.aperture_m=1e-6"}, {"boundary_closure"}); })
+            .find("set already") != std::string::npos);
+  CHECK(error_of([] { dem_effects(kGranulated, {"smooth_joint.phi_b_deg=84"}, {"boundary_closure"}); }).find("no room") !=
+        std::string::npos);
   auto d = tiny("dem_gbm_refusals", {"boundary_damage", "boundary_friction"});
   d.responses = {{"UCS_MPa", 1, 1, 0, ""}};
   d.budget = 17;  // null 6 + two candidates of 2 parameters, 6 each = 18
@@ -85,6 +89,12 @@ TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too s
   t.model = tiny("dem_gbm_refusals", {"boundary_damage"});
   t.model_seed_sets = 501;  // seeds 1-1002 would take the measured files' 1001 and 1002
   CHECK(error_of([&] { run_dem_trials(t); }).find("reach seed 1001") != std::string::npos);
+  // A second round would add boundary_closure to boundary_damage: both set damage_fraction.
+  t.model = tiny("dem_gbm_refusals", {"boundary_damage", "boundary_closure"});
+  t.model_seed_sets = 1;
+  t.diagnose.max_rounds = 2;
+  CHECK(error_of([&] { run_dem_trials(t); }).find("boundary_damage and boundary_closure both set smooth_joint.damage_fraction") !=
+        std::string::npos);
   CHECK(!std::filesystem::exists(d.out / "runs"));  // nothing ran
 }
 
@@ -170,15 +180,28 @@ TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error
 TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its absent value") {
   const auto c = dem_effects(kGranulated, kCoarse, effect_names());
   REQUIRE(c.size() == effect_names().size());
-  // The default candidates leave grain_size out (it cannot share specimens between points) and
-  // boundary_opening (at a zero aperture it is boundary_damage).
+  // The default candidates leave grain_size out (it cannot share specimens between points),
+  // boundary_opening (at a zero aperture it is boundary_damage) and boundary_closure (it holds
+  // boundary_damage, boundary_opening and boundary_friction).
   const auto by_default = dem_effects(kGranulated, kCoarse, {});
-  CHECK(by_default.size() == c.size() - 2);
-  CHECK(std::none_of(by_default.begin(), by_default.end(),
-                     [](const DemEffect& e) { return e.name == "grain_size" || e.name == "boundary_opening"; }));
+  CHECK(by_default.size() == c.size() - 3);
+  CHECK(std::none_of(by_default.begin(), by_default.end(), [](const DemEffect& e) {
+    return e.name == "grain_size" || e.name == "boundary_opening" || e.name == "boundary_closure";
+  }));
   const auto& opening = find(c, "boundary_opening").parameters;
   REQUIRE(opening.size() == 2);
   CHECK(opening[1].key.assignments(2e-6).front() == "smooth_joint.aperture_m=2e-06");
+  // Closure: share, aperture and friction, each absent where the base is (no open boundary, the
+  // base phi_b), so that at its absent point the material is the base's.
+  const auto& closure = find(c, "boundary_closure").parameters;
+  REQUIRE(closure.size() == 3);
+  CHECK(closure[0].key.keys.front() == "smooth_joint.damage_fraction");
+  CHECK(closure[1].key.keys.front() == "smooth_joint.aperture_m");
+  CHECK(closure[2].key.keys.front() == "smooth_joint.phi_b_deg");
+  CHECK(closure[0].absent == 0);
+  CHECK(closure[1].absent == 0);
+  CHECK(closure[2].absent == 35);
+  CHECK(closure[2].key.upper == 80);
   for (const auto& e : c)  // both corners of every effect's box are materials the reader accepts
     for (const bool upper : {false, true}) {
       auto o = kCoarse;
