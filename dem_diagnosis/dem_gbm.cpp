@@ -130,7 +130,7 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    "a fraction of the grain boundaries starts unbonded and open: they carry nothing until closed, so "
                    "the specimen is soft and weak unconfined, while confinement closes them and their friction acts",
                    {{key("smooth_joint.damage_fraction", 0, 0.8), "open_fraction", "-", 0},
-                    {key("smooth_joint.aperture_m", 0, 4e-6), "aperture_m", "m", 0}}});
+                    {key("smooth_joint.aperture_m", 0, 4e-6), "aperture_m", "m", 0, true}}});
   }
   if (wanted("boundary_closure")) {
     if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
@@ -148,8 +148,8 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    "the specimen is soft and weak; confinement closes them and their faces interlock, sliding at a "
                    "friction angle above the base (the paper's phi_r + i)",
                    {{key("smooth_joint.damage_fraction", 0, 0.9), "open_fraction", "-", 0},
-                    {key("smooth_joint.aperture_m", 0, 2e-6), "aperture_m", "m", 0},
-                    {key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b}}});
+                    {key("smooth_joint.aperture_m", 0, 2e-6), "aperture_m", "m", 0, true},
+                    {key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b, true}}});
   }
   if (wanted("grain_size")) {
     if (m.grain_diameters.size() != 2) refuse("grain_size", "it needs exactly two grain diameters");
@@ -255,7 +255,7 @@ std::vector<fitting::Effect> DemGbmModel::effects() const {
     fitting::Effect f{e.name, e.meaning, {}};
     for (const auto& p : e.parameters) {
       const double lo = to_fit(p.key, p.key.lower), hi = to_fit(p.key, p.key.upper);
-      f.parameters.push_back({p.name, p.absent, lo, hi, {lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo)}, p.unit});
+      f.parameters.push_back({p.name, p.absent, lo, hi, {lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo)}, p.unit, p.with_first});
     }
     out.push_back(f);
   }
@@ -950,14 +950,17 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       std::size_t at = md.free.size();
       for (const auto& e : model.catalogue()) {
         if (e.name == truth) {
-          // The hidden value: from 40 % to 90 % of the way from absent to the far bound.
-          const auto& q = e.parameters.front();
-          const double lo = to_fit(q.key, q.key.lower), hi = to_fit(q.key, q.key.upper);
-          const double far = std::abs(hi - q.absent) > std::abs(lo - q.absent) ? hi : lo;
+          // The hidden value: from 40 % to 90 % of the way from absent to the far bound (the
+          // parameters that move with the first at the same fraction of theirs).
           const double frac = 0.4 + 0.5 * (def.trials > 1 ? (t - 1.0) / (def.trials - 1.0) : 0.5);
-          p[at] = q.absent + frac * (far - q.absent);
+          for (std::size_t j = 0; j < e.parameters.size(); ++j)
+            if (const auto& q = e.parameters[j]; j == 0 || q.with_first) {
+              const double lo = to_fit(q.key, q.key.lower), hi = to_fit(q.key, q.key.upper);
+              const double far = std::abs(hi - q.absent) > std::abs(lo - q.absent) ? hi : lo;
+              p[at + j] = q.absent + frac * (far - q.absent);
+            }
           trial.value = p[at];
-          param = truth + "." + q.name;  // as the engine names an effect's parameter
+          param = truth + "." + e.parameters.front().name;  // as the engine names an effect's parameter
         }
         at += e.parameters.size();
       }

@@ -74,6 +74,7 @@ struct DemEffectParameter {
   calibration::FreeKey key;  // the TOML key(s) and the bounds
   std::string name, unit;
   double absent = 0;
+  bool with_first = false;  // fitting::EffectParameter::with_first: a part the effect is not itself without
 };
 
 struct DemEffect {
@@ -279,7 +280,8 @@ struct DemDiagnosis {
   // UCS without a triaxial row) on the model's first seed. Empty when dem_error is set.
   std::vector<CrackRun> crack_runs;
   // What these rows with this noise can show (fitting/power.hpp): per candidate, noise-free twins
-  // at 5 values of its first parameter from absent to its far bound, the base at the null's fit;
+  // at 5 values of its first parameter from absent to its far bound (with it the parameters that
+  // move with it: boundary_closure's aperture and friction), the base at the null's fit;
   // where its test reaches 50 % and 80 % power, and what the workflow names there. The first
   // design is the noise as run; the others what more model seeds and specimens per row would buy
   // (the same surrogates: their error stays). Empty when a twin could not be evaluated.
@@ -353,10 +355,11 @@ struct DemTrial {
   std::vector<std::pair<NoiseDesign, double>> power_by_design;
 };
 
-// "Measured" data by the DEM with one effect on at a value the workflow is not told, on seeds the
-// model does not use (trial t, replicate r of R: 1000 + (t - 1) R + r), each replicate its own row
-// of the trial file, then the diagnosis on them by the model on trial t's seed set (its designs
-// built once per set; InputError before any run when the sets would reach seed 1001). A replicate whose run
+// "Measured" data by the DEM with one effect on at a value the workflow is not told (its first
+// parameter, and those that move with it), on seeds the model does not use (trial t, replicate r
+// of R: 1000 + (t - 1) R + r), each replicate its own row of the trial file, then the diagnosis on
+// them by the model on trial t's seed set (its designs built once per set; InputError before any
+// run when the sets would reach seed 1001). A replicate whose run
 // fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
 // specimen that gave no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);

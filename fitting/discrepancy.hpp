@@ -82,6 +82,10 @@ struct EffectParameter {
   double lower = 0, upper = 0;
   std::vector<double> starts; // where fits start (several: the engine tries each, keeps the best)
   std::string unit;
+  // A part of a composite effect, which is itself only with its parts on together: where one value
+  // stands for the effect (power curves, hidden-effect trials) it moves with the first parameter,
+  // at the same fraction of its way from absent to its far bound.
+  bool with_first = false;
 };
 
 struct Effect {

@@ -107,10 +107,14 @@ std::vector<PowerCurve> power_curves(const DiscrepancyModel& model, std::span<co
       continue;
     const auto& q = effect.parameters.front();
     PowerCurve c{effect.name, q.name, q.unit, q.absent, level, {}};
-    const double far = std::abs(q.upper - q.absent) >= std::abs(q.lower - q.absent) ? q.upper : q.lower;
     for (std::size_t k = 1; k <= points; ++k) {
       auto truth = absent;
-      truth[offset[e]] = q.absent + static_cast<double>(k) / static_cast<double>(points) * (far - q.absent);
+      const double fraction = static_cast<double>(k) / static_cast<double>(points);
+      for (std::size_t j = 0; j < effect.parameters.size(); ++j)
+        if (const auto& r = effect.parameters[j]; j == 0 || r.with_first) {
+          const double far = std::abs(r.upper - r.absent) >= std::abs(r.lower - r.absent) ? r.upper : r.lower;
+          truth[offset[e] + j] = r.absent + fraction * (far - r.absent);
+        }
       c.points.push_back({truth[offset[e]], noise_free_twin(model, observations, truth, effect.name, def)});
     }
     out.push_back(std::move(c));

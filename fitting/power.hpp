@@ -55,7 +55,7 @@ TwinOutcome noise_free_twin(const DiscrepancyModel& model, std::span<const Obser
                             std::span<const double> truth, const std::string& effect, const DiagnoseDef& def = {});
 
 struct PowerPoint {
-  double value = 0;     // the effect's first parameter (its others absent)
+  double value = 0;     // the effect's first parameter (its others absent, or with it: EffectParameter::with_first)
   TwinOutcome twin;
 };
 
@@ -71,8 +71,9 @@ struct PowerCurve {
 };
 
 // Per candidate effect (DiagnoseDef::candidates, all when empty): twins at `points` values of its
-// first parameter, evenly from absent to its far bound (the upper on a tie; absent excluded), the
-// base at `base` (a parameter vector; its effects are set absent). The rows as for noise_free_twin.
+// first parameter, evenly from absent to its far bound (the upper on a tie; absent excluded), its
+// with_first parameters at the same fractions of their ways, the base at `base` (a parameter
+// vector; its effects are set absent). The rows as for noise_free_twin.
 std::vector<PowerCurve> power_curves(const DiscrepancyModel& model, std::span<const Observation> observations,
                                      std::span<const double> base, const DiagnoseDef& def = {}, std::size_t points = 5);
 

@@ -202,6 +202,12 @@ TEST_CASE("dem-gbm: every effect maps onto the material TOML, absent at its abse
   CHECK(closure[1].absent == 0);
   CHECK(closure[2].absent == 35);
   CHECK(closure[2].key.upper == 80);
+  // A closure with no aperture is damage, and with no open share friction: its trials and power
+  // curves move both with the share; boundary_opening's aperture too.
+  CHECK(!closure[0].with_first);
+  CHECK(closure[1].with_first);
+  CHECK(closure[2].with_first);
+  CHECK(opening[1].with_first);
   for (const auto& e : c)  // both corners of every effect's box are materials the reader accepts
     for (const bool upper : {false, true}) {
       auto o = kCoarse;

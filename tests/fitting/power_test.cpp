@@ -186,6 +186,39 @@ TEST_CASE("power: curves grow with the effect, as its square for an effect linea
   CHECK(std::isnan(fine.value_for(0.99999999)));
 }
 
+namespace {
+// y = a + b x + g h x^2: a bend that needs both of its parts (h in [0, 2], absent 0), h moving
+// with g when with_first.
+class Composite : public DiscrepancyModel {
+public:
+  explicit Composite(bool with_first) : with_first_(with_first) {}
+  std::string name() const override { return "composite"; }
+  std::vector<Parameter> base_parameters() const override { return {{"a", 0.0}, {"b", 1.0}}; }
+  std::vector<Effect> effects() const override {
+    return {{"bend", "curvature of two parts", {{"g", 0.0, 0, 0.5, {0.1}}, {"h", 0.0, 0, 2, {1}, "", with_first_}}}};
+  }
+  bool predict(std::span<const Observation> obs, std::span<const double> p, std::span<double> out) const override {
+    for (std::size_t k = 0; k < obs.size(); ++k) out[k] = p[0] + p[1] * obs[k].x + p[2] * p[3] * obs[k].x * obs[k].x;
+    return true;
+  }
+
+private:
+  bool with_first_;
+};
+}  // namespace
+
+TEST_CASE("power: a composite effect's curve moves its with_first parts with the first parameter") {
+  // Alone the first part does nothing (the other absent): no power at any value.
+  const auto alone = power_curves(Composite(false), rows(0, nullptr), truth(0), {}, 2).front();
+  for (const auto& pt : alone.points) CHECK(pt.twin.lambda == approx(0).scale(1));
+  // Together, at fraction k/2 of both ways: g = 0.25 k, h = k, a bend of c = g h.
+  const auto both = power_curves(Composite(true), rows(0, nullptr), truth(0), {}, 2).front();
+  REQUIRE(both.points.size() == 2);
+  CHECK(both.points[0].value == approx(0.25));
+  CHECK(both.points[0].twin.lambda == approx(bend_lambda(0.25 * 1)).epsilon(1e-4));
+  CHECK(both.points[1].twin.lambda == approx(bend_lambda(0.5 * 2)).epsilon(1e-4));
+}
+
 TEST_CASE("power: the twin's null is fitted from several starts, not only where a flat base begins") {
   const gbmlab::testing::FlatBase model(-1, true, 0.5);  // starts at a = -1, the bend as the effect
   const auto obs = rows(0, nullptr);
