@@ -5,7 +5,7 @@
 # specimens per row of a trial file, as a lab tests them; MODEL_SEEDS seeds per design point;
 # MODEL_SEED_SETS independent sets of them, trial t fitted by the model on set (t - 1) mod SETS
 # (with one set every trial shares one draw of the model's packings).
-#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS] [BASE] [SIGMA3_MPA]
+#   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS] [BASE] [SIGMA3_MPA] [EFFECTS]
 #   (default 5, 5x12, 1, 2, 1, as-given, 0,3,10,20; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
 #   the designs' 3-6 min per new model seed, ~1.5 min per set for its 8 scatter seeds; at 10x25
 #   about 8 times that)
@@ -17,7 +17,9 @@
 # another size; a rerun resumes); the confusion matrix -> reports/dem_diagnosis/trials/
 # (trials_REPLICATES_replicates/ with more than one, ..._MODEL_SEEDS_seeds/ with other than 2 model
 # seeds, ..._MODEL_SEED_SETS_seed_sets/ with more than one set; trials_calibrated_SIZE_... for BASE
-# calibrated or another size; ..._sigma3_0_3_10_20_35 for other levels of SIGMA3_MPA, 0 the UCS).
+# calibrated or another size; ..._sigma3_0_3_10_20_35 for other levels of SIGMA3_MPA, 0 the UCS;
+# ..._EFFECTS for effects other than the default catalogue's, hidden and tried, e.g.
+# boundary_closure,boundary_friction,boundary_damage, with runs in runs/dem_trials..._EFFECTS/).
 # A rerun with more levels keeps every finished test and runs only the new levels' tests.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -28,6 +30,7 @@ model_seeds=${4:-2}
 seed_sets=${5:-1}
 base=${6:-as-given}
 sigma3=${7:-0,3,10,20}
+effects=${8:-}
 case "$base" in
   as-given) material=data/dem/marble_granulated.toml; free=smooth_joint.c_b_Pa=1e5:5e7; tag= ;;
   calibrated) material=reports/calibration/granulated_35deg/calibrated.toml; free=smooth_joint.c_b_Pa=2e6:4e7
@@ -35,6 +38,8 @@ case "$base" in
   *) echo "scripts/dem_trials.sh: BASE is as-given or calibrated, not '$base'" >&2; exit 2 ;;
 esac
 [ "$size" = 5x12 ] || tag=${tag}_$size
+effect_args=()
+if [ -n "$effects" ]; then effect_args=(--effects "$effects"); tag=${tag}_${effects//,/_}; fi
 runs=runs/dem_trials$tag
 out=reports/dem_diagnosis/trials$tag
 [ "$replicates" = 1 ] || out=${out}_${replicates}_replicates
@@ -47,6 +52,6 @@ build/gbmlab diagnose-trials --model dem-gbm --material "$material" \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
   --free "$free" --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
   --sigma3-MPa "$sigma3" --replicates "$replicates" --model-seed-sets "$seed_sets" \
-  --out "$runs" --force 2> "$runs.log" > /dev/null
+  "${effect_args[@]}" --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
 echo "gbmlab dem trials: $base base, $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), sigma3 $sigma3 MPa, $(( $(date +%s) - start )) s -> $out/"
