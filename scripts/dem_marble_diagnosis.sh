@@ -6,29 +6,34 @@
 #   seeds, and boundary_roughness,boundary_friction; its boundary cohesion c_b refitted in every
 #   model; tension, UCS, 4 of its confinements: 20 DEM points x 2 seeds x 6 tests, ~1 h on 2 cores,
 #   and the material as given on 8 scatter seeds, ~15 min more)
-#   scripts/dem_marble_diagnosis.sh closure [SIZE_MM]   the boundaries the heating opened
+#   scripts/dem_marble_diagnosis.sh closure [SIZE_MM] [LEVELS]   the boundaries the heating opened
 #   (boundary_closure: open share, aperture, friction) against the paper's boundary_friction, with
-#   sigma_b and c_b refitted (open boundaries carry no tension) and 5 confinements (7 rows for the
-#   5 parameters of the closure model): 26 DEM points x 2 seeds x 7 tests, ~1.5 h on 2 cores
+#   sigma_b and c_b refitted (open boundaries carry no tension), on LEVELS of the file's 11
+#   confinements (default all; at least 5: rows for the closure model's 5 parameters): 26 DEM points
+#   x 2 seeds x (2 + LEVELS) tests, ~1 h on 2 cores at 5 levels, ~2 h at 11 (a rerun with more
+#   levels runs only the new levels' tests)
 # Runs are kept in runs/dem_marble_SIZE[_closure]/ (a rerun resumes); the report, with the crack
-# pictures of the base and the final model and their data -> reports/dem_diagnosis/marble_SIZE[_closure]/.
+# pictures of the base and the final model and their data -> reports/dem_diagnosis/marble_SIZE[_closure[_LEVELS_levels]]/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if [[ ${1:-} == closure ]]; then
   size=${2:-10x25}
   effects=boundary_closure,boundary_friction
   free=(--free smooth_joint.sigma_b_Pa=1e4:1e6 --free smooth_joint.c_b_Pa=2e6:4e7)
-  levels=5
+  levels=${3:-11}
   name=marble_${size}_closure
+  report=$name
+  [ "$levels" = 11 ] || report=${name}_${levels}_levels
 else
   size=${1:-10x25}
   effects=${2:-boundary_roughness,boundary_friction}
   free=(--free smooth_joint.c_b_Pa=2e6:4e7)
   levels=4
   name=marble_$size
+  report=$name
 fi
 runs=runs/dem_$name
-out=reports/dem_diagnosis/$name
+out=reports/dem_diagnosis/$report
 mkdir -p "$out" "$(dirname "$runs")"
 start=$(date +%s)
 build/gbmlab diagnose --model dem-gbm --material reports/calibration/granulated_35deg/calibrated.toml \
