@@ -87,9 +87,9 @@ struct DemEffect {
 std::vector<std::string> effect_names();
 
 // The catalogue for a material, restricted to `names` (empty: every effect but grain_size,
-// boundary_opening and boundary_closure). InputError for a name not in the catalogue or an effect the material cannot
-// take (rough boundaries already, one grain size, heterogeneous bonds already, a friction with no
-// room above it, damaged boundaries already).
+// boundary_opening and boundary_closure). InputError for a name not in the catalogue or an effect
+// the material cannot take (rough boundaries already, one grain size, heterogeneous bonds already,
+// a friction with no room above it, damaged or open boundaries already).
 std::vector<DemEffect> dem_effects(const std::filesystem::path& material, const std::vector<std::string>& overrides,
                                    const std::vector<std::string>& names);
 
