@@ -96,6 +96,17 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
   };
   std::vector<DemEffect> out;
   const double phi_b = m.joint.phi_b_deg;
+  // Shared by the effects that raise phi_b (friction, closure) and that open boundaries (opening, closure).
+  const auto raised_friction = [&](const std::string& effect, bool with_first) -> DemEffectParameter {
+    if (m.joint.roughness) refuse(effect, "rough boundaries slide at phi_r + i, not phi_b");
+    const double upper = std::min(phi_b + 45, 85.0);
+    if (upper - phi_b < 5) refuse(effect, fmt::format("phi_b = {} deg leaves no room above it", phi_b));
+    return {key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b, with_first};
+  };
+  const auto refuse_open = [&](const std::string& effect) {
+    if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
+      refuse(effect, "smooth_joint.damage_fraction or aperture_m is set already");
+  };
   if (wanted("boundary_roughness")) {
     if (m.joint.roughness) refuse("boundary_roughness", "its grain boundaries are rough already (smooth_joint.roughness)");
     if (m.joint.psi_deg != 0) refuse("boundary_roughness", "rough boundaries dilate by i; the material sets psi_deg");
@@ -108,14 +119,10 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    {{key("smooth_joint.roughness.i_deg", 0, i_max), "i_deg", "deg", 0},
                     {key("smooth_joint.roughness.sigma_T_Pa", 1e7, 1e9, true), "log10_sigma_T_Pa", "log10 Pa", 9}}});
   }
-  if (wanted("boundary_friction")) {
-    if (m.joint.roughness) refuse("boundary_friction", "rough boundaries slide at phi_r + i, not phi_b");
-    const double upper = std::min(phi_b + 45, 85.0);
-    if (upper - phi_b < 5) refuse("boundary_friction", fmt::format("phi_b = {} deg leaves no room above it", phi_b));
+  if (wanted("boundary_friction"))
     out.push_back({"boundary_friction", "an apparent grain-boundary friction angle above the base (Bahrani et al.'s 75 deg)",
                    "the grain boundaries' bonded shear strength and unbonded sliding both follow a higher friction angle",
-                   {{key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b}}});
-  }
+                   {raised_friction("boundary_friction", false)}});
   if (wanted("boundary_damage")) {
     if (m.joint.damage_fraction > 0) refuse("boundary_damage", "smooth_joint.damage_fraction is set already");
     out.push_back({"boundary_damage", "grain boundaries broken before the test (heating damage)",
@@ -124,8 +131,7 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    {{key("smooth_joint.damage_fraction", 0, 0.8), "damage_fraction", "-", 0}}});
   }
   if (wanted("boundary_opening")) {
-    if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
-      refuse("boundary_opening", "smooth_joint.damage_fraction or aperture_m is set already");
+    refuse_open("boundary_opening");
     out.push_back({"boundary_opening", "grain boundaries the heating left broken and open (an aperture to close)",
                    "a fraction of the grain boundaries starts unbonded and open: they carry nothing until closed, so "
                    "the specimen is soft and weak unconfined, while confinement closes them and their friction acts",
@@ -133,11 +139,7 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                     {key("smooth_joint.aperture_m", 0, 4e-6), "aperture_m", "m", 0, true}}});
   }
   if (wanted("boundary_closure")) {
-    if (m.joint.damage_fraction > 0 || m.joint.aperture > 0)
-      refuse("boundary_closure", "smooth_joint.damage_fraction or aperture_m is set already");
-    if (m.joint.roughness) refuse("boundary_closure", "rough boundaries slide at phi_r + i, not phi_b");
-    const double upper = std::min(phi_b + 45, 85.0);
-    if (upper - phi_b < 5) refuse("boundary_closure", fmt::format("phi_b = {} deg leaves no room above it", phi_b));
+    refuse_open("boundary_closure");
     // Neither half alone: friction lifts the UCS with the confined rows, opening lowers them all
     // (reports/dem_diagnosis/, 2026-12-24). Together the open share sets the UCS and the friction
     // the confined rows. Gaps above ~2 um close only beyond ~160 MPa here, in no test.
@@ -149,7 +151,7 @@ std::vector<DemEffect> dem_effects(const fs::path& material, const std::vector<s
                    "friction angle above the base (the paper's phi_r + i)",
                    {{key("smooth_joint.damage_fraction", 0, 0.9), "open_fraction", "-", 0},
                     {key("smooth_joint.aperture_m", 0, 2e-6), "aperture_m", "m", 0, true},
-                    {key("smooth_joint.phi_b_deg", phi_b, upper), "phi_b_deg", "deg", phi_b, true}}});
+                    raised_friction("boundary_closure", true)}});
   }
   if (wanted("grain_size")) {
     if (m.grain_diameters.size() != 2) refuse("grain_size", "it needs exactly two grain diameters");
