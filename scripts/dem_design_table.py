@@ -3,15 +3,11 @@ confirmation and refinement runs) and point, its material overrides, the mean ov
 every row with its gap to the lab, and the RMS gap over sigma3 > 0.08 UCS with its shrink from the
 material as given (the null's first point). What the surrogates were trained on, read directly.
   python3 scripts/dem_design_table.py RUNS LAB_CSV OUT_MD   (RUNS: a diagnosis' --out folder)"""
-import csv, glob, json, math, os, re, statistics, sys
+import glob, json, math, os, re, statistics, sys
+from lab_csv import read_lab
 
 runs, lab_csv, out_md = sys.argv[1], sys.argv[2], sys.argv[3]
-lab = {}
-for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
-    if r["test"] == "tension":
-        lab["tension"] = -float(r["sigma3_MPa"])
-    else:
-        lab["ucs" if r["test"] == "ucs" else f"biaxial_{float(r['sigma3_MPa']):g}MPa"] = float(r["sigma1_MPa"])
+lab, _ = read_lab(lab_csv)
 sigma3 = lambda t: float(t[len("biaxial_"):-len("MPa")]) if t.startswith("biaxial_") else None
 
 

@@ -2,6 +2,7 @@
 the mean over seeds of each row, its gap to the lab, the RMS gap over sigma3 > 0.08 UCS and the UCS
 and sigma_t against the lab's in table.md. Variants with no runs in RUNS keep their rows.csv rows."""
 import csv, json, math, os, statistics, sys
+from lab_csv import read_lab
 
 runs, lab_csv, report = sys.argv[1], sys.argv[2], sys.argv[3]
 variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 75 deg (the paper's fix)",
@@ -37,12 +38,7 @@ variants = {"base": "phi_b 35 deg (the calibrated base)", "friction75": "phi_b 7
             "f75_dmg80_g1um_sb165": "phi_b 75 deg, 80 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa",
             "f75_dmg75_g1um_sb165": "phi_b 75 deg, 75 % of the boundaries open by 1 um, sigma_b 37 -> 165 kPa",
             "f75_dmg80_g1.5um_sb165": "phi_b 75 deg, 80 % of the boundaries open by 1.5 um, sigma_b 38 -> 165 kPa"}
-lab = {}
-for r in csv.DictReader(l for l in open(lab_csv) if not l.startswith("#")):
-    key = "tension" if r["test"] == "tension" else ("ucs" if r["test"] == "ucs" else f"biaxial_{r['sigma3_MPa']}MPa")
-    lab[key] = -float(r["sigma3_MPa"]) if r["test"] == "tension" else float(r["sigma1_MPa"])
-    if r["test"] == "ucs" and r["E_GPa"]:
-        lab_E = float(r["E_GPa"])
+lab, lab_E = read_lab(lab_csv)
 tests = ["tension", "ucs", "biaxial_3.5MPa", "biaxial_10MPa", "biaxial_35MPa"]
 sigma3 = {"tension": None, "ucs": 0.0, "biaxial_3.5MPa": 3.5, "biaxial_10MPa": 10.0, "biaxial_35MPa": 35.0}
 rows = []
