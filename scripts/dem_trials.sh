@@ -46,12 +46,14 @@ out=reports/dem_diagnosis/trials$tag
 [ "$model_seeds" = 2 ] || out=${out}_${model_seeds}_seeds
 [ "$seed_sets" = 1 ] || out=${out}_${seed_sets}_seed_sets
 [ "$sigma3" = 0,3,10,20 ] || out=${out}_sigma3_${sigma3//,/_}
+# Every confined level of SIGMA3_MPA is simulated (the model's default is at most 4).
+levels=$(tr ',' '\n' <<< "$sigma3" | awk '$1 + 0 != 0' | wc -l)
 mkdir -p "$out" "$runs"
 start=$(date +%s)
 build/gbmlab diagnose-trials --model dem-gbm --material "$material" \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
   --free "$free" --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
-  --sigma3-MPa "$sigma3" --replicates "$replicates" --model-seed-sets "$seed_sets" \
+  --sigma3-MPa "$sigma3" --max-confinements "$levels" --replicates "$replicates" --model-seed-sets "$seed_sets" \
   "${effect_args[@]}" --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
 echo "gbmlab dem trials: $base base, $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), sigma3 $sigma3 MPa, $(( $(date +%s) - start )) s -> $out/"
