@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -371,8 +372,30 @@ DemGbmModel::Subspace& DemGbmModel::subspace(const std::vector<std::size_t>& act
   return ref;
 }
 
+namespace {
+// Where the parameter at position `dim` of the parameter vector, setting `key`, sits among a
+// model's (dims, keys): at the same position, or as another effect's parameter that sets the same
+// material keys the same way. So boundary_damage's fraction is boundary_closure's open share (at
+// a zero aperture and the base's friction), and boundary_friction's phi_b its friction.
+std::optional<std::size_t> position_of(std::size_t dim, const calibration::FreeKey& key, const std::vector<std::size_t>& dims,
+                                       const std::vector<calibration::FreeKey>& keys) {
+  for (std::size_t k = 0; k < dims.size(); ++k)
+    if (dims[k] == dim || (!key.assign && !keys[k].assign && keys[k].keys == key.keys)) return k;
+  return std::nullopt;
+}
+
+// Every parameter of `inner` is one of `outer`'s: inner's points are outer's with the rest absent.
+bool nested(const std::vector<std::size_t>& inner_dims, const std::vector<calibration::FreeKey>& inner_keys,
+            const std::vector<std::size_t>& outer_dims, const std::vector<calibration::FreeKey>& outer_keys) {
+  for (std::size_t k = 0; k < inner_dims.size(); ++k)
+    if (!position_of(inner_dims[k], inner_keys[k], outer_dims, outer_keys)) return false;
+  return true;
+}
+}  // namespace
+
 // With mutex_ held: s's surrogates from its own points (the design's, then the learned ones) and
-// those of every model it contains, with the effects absent there.
+// those of every model nested in it, with the parameters absent there at their absent values
+// (the null's in every candidate, boundary_damage's and boundary_friction's in boundary_closure).
 void DemGbmModel::train(Subspace& s) const {
   const std::size_t d = s.keys.size();
   s.trained_u.clear(), s.trained_y.clear(), s.gp.clear();
@@ -382,10 +405,9 @@ void DemGbmModel::train(Subspace& s) const {
         if (!e.ok) continue;
         std::vector<double> u(d);
         for (std::size_t k = 0; k < d; ++k) {
-          const auto it = std::find(from.dims.begin(), from.dims.end(), s.dims[k]);
           double v;
-          if (it != from.dims.end()) {
-            v = e.values[static_cast<std::size_t>(it - from.dims.begin())];
+          if (const auto at = position_of(s.dims[k], s.keys[k], from.dims, from.keys)) {
+            v = e.values[*at];
           } else {  // absent in that model
             const auto& q = *parameter_at_[s.dims[k]];
             v = from_fit(q.key, q.absent);
@@ -398,8 +420,7 @@ void DemGbmModel::train(Subspace& s) const {
   };
   absorb(s);
   for (const auto& [other_active, other] : subspaces_)
-    if (other.get() != &s && std::includes(s.active.begin(), s.active.end(), other_active.begin(), other_active.end()))
-      absorb(*other);
+    if (other.get() != &s && nested(other->dims, other->keys, s.dims, s.keys)) absorb(*other);
   if (s.trained_u.size() < 3)
     throw NumericalFailure(fmt::format("dem-gbm {} model: fewer than three design points ran; see {}/evaluations/ for the failures",
                                        s.name, s.cal.out.string()));
@@ -419,12 +440,19 @@ void DemGbmModel::learn(std::span<const double> parameters, const std::string& l
   std::lock_guard lock(mutex_);
   s.learned.push_back(std::move(e));
   for (auto& [active, t] : subspaces_)
-    if (std::includes(active.begin(), active.end(), s.active.begin(), s.active.end())) train(*t);
+    if (nested(s.dims, s.keys, t->dims, t->keys)) train(*t);
 }
 
 void DemGbmModel::build() const {
   subspace({});
   for (std::size_t e = 0; e < effects_.size(); ++e) subspace({e});
+}
+
+std::size_t DemGbmModel::surrogate_points(const std::string& model) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [a, s] : subspaces_)
+    if (s->name == model) return s->trained_u.size();
+  return 0;
 }
 
 std::size_t DemGbmModel::dem_points() const {

@@ -161,6 +161,11 @@ public:
   std::map<std::string, std::map<std::string, double>> seed_correlation() const;
   std::size_t scatter_sample() const;  // packings behind them
   std::map<std::string, double> surrogate_error() const;
+  // The points a built model's surrogates learn from (its design's, the learned ones and those of
+  // every model nested in it: the null's, and in boundary_closure boundary_damage's and
+  // boundary_friction's, whose keys it sets too); `model` as in the runs folder ("null",
+  // "boundary_closure"); 0 for a model not built.
+  std::size_t surrogate_points(const std::string& model) const;
   // A vector of values (base keys then effect parameters, as in the parameter vector) as the
   // material overrides it stands for.
   std::vector<std::string> overrides_of(std::span<const double> parameters) const;

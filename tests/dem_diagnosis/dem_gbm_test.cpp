@@ -505,6 +505,44 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
           " (first pass ", first.z, ")");
 }
 
+TEST_CASE("dem-gbm: boundary_closure's surrogates learn from the points of the effects nested in it, on tiny specimens") {
+  // The trials' designs above, kept on disk (run alone, this runs them): only closure's is new.
+  auto d = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction", "boundary_closure"});
+  d.responses = {{"sigma_t_MPa", 1, 1, 0, ""}, {"UCS_MPa", 1, 1, 0, ""}, {"sigma1_MPa@3", 1, 1, 3, ""}, {"sigma1_MPa@10", 1, 1, 10, ""}};
+  const DemGbmModel model(d);
+  model.build();
+  // Designs of max(2 d + 2, 6) points: the null's (c_b) in every model; damage's and friction's
+  // (c_b and one key each) in closure (c_b, its open share, aperture and friction), whose keys
+  // they set, at its aperture 0 and the base's friction, or at no open share; not in each other.
+  CHECK(model.surrogate_points("null") == 6);
+  CHECK(model.surrogate_points("boundary_damage") == 6 + 6);
+  CHECK(model.surrogate_points("boundary_friction") == 6 + 6);
+  CHECK(model.surrogate_points("boundary_closure") == 10 + 6 + 6 + 6);
+  CHECK(model.surrogate_points("boundary_roughness") == 0);  // not built
+  // So at no aperture and the base's friction closure predicts what damage does: both surrogates
+  // hold the same damage runs (common random numbers), closure's own design lies elsewhere. (From
+  // its own design and the null's alone, its sigma_t at a half open share was 82 % below damage's.)
+  std::vector<fitting::Observation> rows(d.responses.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].group = i == 0 ? "tension" : i == 1 ? "ucs" : "triaxial";
+    rows[i].x = d.responses[i].sigma3_MPa;
+  }
+  const auto loo = model.surrogate_error();
+  for (const double fraction : {0.2, 0.5}) {
+    auto damage = fitting::given_parameters(model), closure = damage;
+    damage[2] = fraction;   // c_b, friction's phi_b, damage's fraction, closure's share, aperture, phi_b
+    closure[3] = fraction;
+    std::vector<double> by_damage(rows.size()), by_closure(rows.size());
+    REQUIRE(model.predict(rows, damage, by_damage));
+    REQUIRE(model.predict(rows, closure, by_closure));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      CHECK(std::abs(by_closure[i] - by_damage[i]) <= 2 * loo.at(response_name(rows[i])) + 0.1 * by_damage[i]);
+      MESSAGE(response_name(rows[i]), " at fraction ", fraction, ": damage ", by_damage[i], ", closure ", by_closure[i], " (LOO ",
+              loo.at(response_name(rows[i])), ")");
+    }
+  }
+}
+
 TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates' final fit") {
   DemDiagnosis r;
   fitting::Observation o;
