@@ -1056,6 +1056,8 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         md.log(fmt::format("dem-gbm trial {} {} (model seeds from {}): named {}{}", truth, t, trial.model_first_seed, trial.named,
                            truth == "none"              ? ""
                            : std::isnan(trial.estimate) ? fmt::format(" ({} = {:.3g}, not fitted)", param, trial.value)
+                           : std::isnan(trial.std_err)  ? fmt::format(" ({} = {:.3g}, estimate {:.3g}, no standard error: {})", param,
+                                                                      trial.value, trial.estimate, d.final_fit.message)
                                                         : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
                                                                       trial.estimate, trial.std_err)));
       out.push_back(trial);
