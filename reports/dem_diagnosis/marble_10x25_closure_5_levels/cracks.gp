@@ -26,7 +26,7 @@ set yrange [0:25]
 set xlabel 'x (mm)'
 set ylabel 'y (mm)'
 set key outside bottom center horizontal
-set title 'final: sigma3 = 35 MPa, seed 1: 787 cracks, peak 147.8 MPa' noenhanced
+set title 'final: sigma3 = 35 MPa, seed 1: 870 cracks, peak 151.9 MPa' noenhanced
 only(t) = ($5 == t ? $2 : NaN)
 plot 'cracks_final_grains.dat' using 1:2 with lines lc rgb '#bbbbbb' lw 0.5 notitle, \
      'cracks_final.dat' using 1:(only(0)):3:4 with vectors nohead lc rgb '#ff69b4' lw 1.5 title 'inter-grain tensile', \
