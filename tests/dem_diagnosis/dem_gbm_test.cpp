@@ -506,8 +506,10 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
 }
 
 TEST_CASE("dem-gbm: boundary_closure's surrogates learn from the points of the effects nested in it, on tiny specimens") {
-  // The trials' designs above, kept on disk (run alone, this runs them): only closure's is new.
-  auto d = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction", "boundary_closure"});
+  // A folder of its own: ctest runs the test cases side by side.
+  auto d = tiny("dem_gbm_nested", {"boundary_damage", "boundary_friction", "boundary_closure"});
+  std::filesystem::remove_all(d.out);
+  d.scatter_seeds = 2;  // the fewest packings the model takes: the scatter is not what is tested
   d.responses = {{"sigma_t_MPa", 1, 1, 0, ""}, {"UCS_MPa", 1, 1, 0, ""}, {"sigma1_MPa@3", 1, 1, 3, ""}, {"sigma1_MPa@10", 1, 1, 10, ""}};
   const DemGbmModel model(d);
   model.build();
