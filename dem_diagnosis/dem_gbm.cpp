@@ -696,13 +696,15 @@ void set_noise(const DemGbmModel& model, std::vector<fitting::Observation>& obse
   const double inflation = std::sqrt(nu / (nu - 2));
   for (std::size_t i = 0; i < observations.size(); ++i) {
     auto& o = observations[i];
-    const double lab = o.sigma_given ? o.sigma : 0;
     const double c = (cv.count(o.group) ? cv.at(o.group) : 0) * inflation;
     const double y = std::abs(expected.empty() ? o.value : expected[i]);
     const auto name = response_name(o);
-    const double specimen = c * y / std::sqrt(static_cast<double>(design.specimens_per_row)),
+    // A row's own sd is its measured value's scatter: it takes the place of the virtual
+    // specimen's draw, which only stands in for it when the file gives none.
+    const double measured = o.sigma_given ? o.sigma : c * y;
+    const double specimen = measured / std::sqrt(static_cast<double>(design.specimens_per_row)),
                  packings = c * y / std::sqrt(static_cast<double>(seeds));
-    const double var = specimen * specimen + packings * packings + std::pow(loo.at(name), 2) + lab * lab;
+    const double var = specimen * specimen + packings * packings + std::pow(loo.at(name), 2);
     o.sigma = std::max(std::sqrt(var), 1e-3 * y + 1e-6);
     o.sigma_given = true;
     o.shared.clear();

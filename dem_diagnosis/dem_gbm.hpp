@@ -15,7 +15,7 @@
 // a Sobol design over its parameters (the null's points, with the effect absent, join every
 // candidate's), each point a suite on the same specimens and seeds (common random numbers),
 // Gaussian processes of every response. The noise of an observation is estimated, not assumed:
-// sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2, with y the row's expected
+// sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2, with y the row's expected
 // value under the null (its fit's prediction, from a first pass scaled by the measured values:
 // Pearson's chi-square, not Neyman's, whose sigma grows with the data and so hides an effect that
 // strengthens the rock; the fitted parameters' intervals are at that scale too), cv the seed-to-seed
@@ -23,7 +23,9 @@
 // scatter seeds (independent packings; the measured specimen is one draw of that scatter; its
 // square times nu / (nu - 2), the variance of a Student-t of the estimate's nu dof), n_seeds the
 // model's seeds, sd_surrogate the RMS leave-one-out error of that response's surrogates over every
-// model built (where the surrogate has not seen a run), and sd_lab a row's sigma1_sd_MPa. Two of
+// model built (where the surrogate has not seen a run). A row that gives its sigma1_sd_MPa (the
+// scatter of its measured value) has that in place of the first term, the virtual specimen's
+// draw, which stands in for the measured specimen's only when the file says nothing. Two of
 // these errors are shared between rows (fitting::Observation::shared), so the fits weigh the rows
 // by their generalised chi-square: the model's packings (every design point runs the same seeds, so
 // the leave-one-out error cannot see their draw) are one draw behind every prediction, correlated

@@ -236,7 +236,7 @@ nlohmann::json to_json(const DemDiagnosis& r) {
           {"points", points},
           {"rows_not_simulated", r.not_simulated},
           {"noise",
-           {{"form", "sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2 + sd_lab^2: y the row's prediction by the null fit, cv per test kind over the material as given on scatter_packings independent packings (the model's seeds and the scatter seeds), its square times nu / (nu - 2) with nu = scatter_packings - 1, sd_surrogate the RMS leave-one-out error of the surrogates; shared between rows (generalised chi-square): the model's packings by every row, correlated between responses as seed_correlation, a surrogate's error by the rows of its response, a specimen's draw by its rows"},
+           {{"form", "sd^2 = (cv y)^2 + (cv y)^2 / n_seeds + sd_surrogate^2, a row's own sigma1_sd_MPa in place of the first term: y the row's prediction by the null fit, cv per test kind over the material as given on scatter_packings independent packings (the model's seeds and the scatter seeds), its square times nu / (nu - 2) with nu = scatter_packings - 1, sd_surrogate the RMS leave-one-out error of the surrogates; shared between rows (generalised chi-square): the model's packings by every row, correlated between responses as seed_correlation, a surrogate's error by the rows of its response, a specimen's draw by its rows"},
             {"seed_cv", r.seed_cv},
             {"seed_correlation", r.seed_correlation},
             {"scatter_packings", r.scatter_sample},
@@ -270,7 +270,7 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                      "{:.0f} s). Noise of every row: the seed-to-seed scatter (coefficient "
                      "of variation {}, from {} packings of the material as given, its square times nu / (nu - 2) for the estimate's "
                      "nu degrees of freedom) of the measured specimen and of the model's mean over its seeds, relative to the row's "
-                     "value under the null fit, the surrogates' leave-one-out error and a row's sigma1_sd_MPa; the model's seeds are one draw behind every row, "
+                     "value under the null fit (a row's own sigma1_sd_MPa in place of the measured specimen's part), and the surrogates' leave-one-out error; the model's seeds are one draw behind every row, "
                      "correlated between tests as one packing's are (the chi-square is the generalised one).\n\n",
                      r.dem_points, r.seeds, r.tests_kept, r.test_seconds, r.wall_seconds, [&] {
                        std::string s;

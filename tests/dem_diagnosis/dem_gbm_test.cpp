@@ -373,6 +373,19 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
     const double l2 = std::pow(loo.at(response_name(as_measured[i])), 2);
     CHECK(std::pow(doubled[i].sigma, 2) - l2 == approx(4 * (std::pow(measured_scale[i].sigma, 2) - l2)));
   }
+  // A row that gives its own sd (a lab's scatter): it replaces the virtual specimen's draw, the
+  // model's packings stay. Without a given sd the specimen's part is n_seeds times the packings'.
+  const double seeds = model.def().seeds, lab_sd = 1.5;
+  for (const unsigned per_row : {1u, 4u}) {
+    auto given_sd = as_measured;
+    for (auto& o : given_sd) o.sigma = lab_sd, o.sigma_given = true;
+    set_noise(model, given_sd, {}, {.model_seeds = 0, .specimens_per_row = per_row});
+    for (std::size_t i = 0; i < as_measured.size(); ++i) {
+      const double l2 = std::pow(loo.at(response_name(as_measured[i])), 2);
+      const double packings2 = (std::pow(measured_scale[i].sigma, 2) - l2) / (1 + seeds);
+      CHECK(std::pow(given_sd[i].sigma, 2) == approx(lab_sd * lab_sd / per_row + packings2 + l2));
+    }
+  }
   REQUIRE(d.noise_scale_MPa.size() == d.observations.size());
   set_noise(model, rebuilt, d.noise_scale_MPa);
   double moved = 0;
