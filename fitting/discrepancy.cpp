@@ -18,6 +18,7 @@
 #include "common/error.hpp"
 #include "fitting/detail/gsl_init.hpp"
 #include "fitting/minimize.hpp"
+#include "fitting/roots.hpp"
 
 namespace gbmlab::fitting {
 namespace {
@@ -124,7 +125,7 @@ std::size_t free_base(const Layout& L) {
 // decision, not of a publication: each evaluation may be a simulation.
 FitResult fit_active(const CachedModel& model, std::span<const Observation> obs, const Layout& L,
                      const std::set<std::size_t>& active, const std::vector<double>& start, const DiagnoseDef& dd,
-                     std::optional<std::size_t> fresh = std::nullopt) {
+                     std::optional<std::size_t> fresh = std::nullopt, std::optional<std::size_t> held = std::nullopt) {
   LeastSquaresProblem p;
   for (std::size_t k = 0; k < L.base.size(); ++k) {
     auto par = L.base[k];
@@ -140,6 +141,10 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
                               ep.upper, !on});
       if (on) varying.push_back(L.offset[e] + q);
     }
+  if (held) {  // a parameter held at its start (a profile); it varies no more
+    p.parameters[*held].fixed = true;
+    std::erase(varying, *held);
+  }
   p.n_residuals = obs.size();
   const Decorrelation decorrelation(obs);
   p.residuals = [&model, obs, &decorrelation](std::span<const double> x, std::span<double> r) {
@@ -449,6 +454,67 @@ FitResult fit_settled(const CachedModel& cached, std::vector<Observation>& work,
   return fit;
 }
 
+// profile_interval() of the parameter at full-vector index q, free in `fit` (effects `on`).
+ProfileInterval profile_of(const CachedModel& cached, std::span<const Observation> obs, const Layout& L,
+                           const std::set<std::size_t>& on, const FitResult& fit, std::size_t q, const DiagnoseDef& def,
+                           double level) {
+  double lower = 0, upper = 0;
+  if (q < L.base.size()) {
+    lower = L.base[q].lower, upper = L.base[q].upper;
+  } else {
+    std::size_t e = 0;
+    while (e + 1 < L.effects.size() && L.offset[e + 1] <= q) ++e;
+    lower = L.effects[e].parameters[q - L.offset[e]].lower, upper = L.effects[e].parameters[q - L.offset[e]].upper;
+  }
+  const double estimate = fit.values[q];
+  const auto at = fit_active(cached, obs, L, on, fit.values, def);
+  if (at.values.empty() || !std::isfinite(at.rss)) return {.message = "the fit itself does not evaluate"};
+  // The fit may go a little lower from where it stopped: the profile's floor is the lower of the two.
+  const double floor = std::min(at.rss, fit.rss), threshold = gsl_cdf_chisq_Pinv(level, 1);
+  std::string failed;
+  auto rise = [&](double value) {
+    auto start = fit.values;
+    start[q] = value;
+    const auto held = fit_active(cached, obs, L, on, start, def, std::nullopt, q);
+    if (held.values.empty() || !std::isfinite(held.rss)) {
+      if (failed.empty()) failed = fmt::format("the fit with {} held at {:.6g} fails", fit.names[q], value);
+      return kInf;
+    }
+    return held.rss - floor - threshold;
+  };
+  ProfileInterval out;
+  auto end = [&](double bound, double& value, bool& at_bound) {
+    if (bound == estimate) {
+      value = bound, at_bound = true;
+      return;
+    }
+    if (!std::isfinite(bound)) {  // an open side: step out, doubling, until the chi-square rises past the quantile
+      const double step0 = std::isfinite(fit.std_err[q]) && fit.std_err[q] > 0 ? fit.std_err[q] : 0.1 * std::max(std::abs(estimate), 1.0);
+      double step = std::copysign(step0, bound), far = estimate + step, r = rise(far);
+      for (int k = 0; k < 60 && r <= 0; ++k) step *= 2, far = estimate + step, r = rise(far);
+      if (!(r > 0)) {
+        value = bound;
+        return;
+      }
+      bound = far;
+    } else if (rise(bound) <= 0) {
+      value = bound, at_bound = true;
+      return;
+    }
+    const double scale = std::max(std::abs(bound - estimate), 1e-300);
+    const auto root = find_root(rise, std::min(estimate, bound), std::max(estimate, bound),
+                                {.x_tolerance = 1e-6 * scale, .rel_tolerance = 1e-8, .max_iterations = 100});
+    value = root.converged ? root.x : kNaN;
+    if (!root.converged && failed.empty()) failed = root.message;
+  };
+  end(lower, out.lower, out.lower_at_bound);
+  end(upper, out.upper, out.upper_at_bound);
+  out.message = failed;
+  if (!failed.empty()) out.lower = out.upper = kNaN;
+  return out;
+}
+
+
 std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyModel& model, std::span<const Observation> obs,
                                                            const DiagnoseDef& def) {
   const Layout L = layout_of(model);
@@ -561,6 +627,9 @@ std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyMode
       } else {
         s.p_value = s.delta_chi2 > 0 ? gsl_cdf_chisq_Q(s.delta_chi2, static_cast<double>(s.extra)) : 1.0;
       }
+      if (def.profile_intervals && !estimated && !s.fit.values.empty() && std::isfinite(s.fit.rss))
+        for (std::size_t q = 0; q < L.effects[candidates[c]].parameters.size(); ++q)
+          s.intervals.push_back(profile_of(cached, work, L, with, s.fit, L.offset[candidates[c]] + q, def, 0.95));
       s.delta_aicc = aicc_of(s.chi2, s.fit.n_free) - aicc_of(null_chi2, k_null);
       s.delta_bic = bic_of(s.chi2, s.fit.n_free) - bic_of(null_chi2, k_null);
       scores[c] = std::move(s);
@@ -667,6 +736,25 @@ FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> o
   bool restarted = false;
   const auto start = null_start(model, cached, work, L, given_parameters(model), def, restarted);
   return fit_settled(cached, work, L, {}, start, def, em);
+}
+
+ProfileInterval profile_interval(const DiscrepancyModel& model, std::span<const Observation> obs, const FitResult& fit,
+                                 std::span<const std::string> active, std::string_view parameter, const DiagnoseDef& def,
+                                 double level) {
+  detail::gsl_errors_as_results();
+  const Layout L = layout_of(model);
+  check_rows(obs);
+  std::set<std::size_t> on;
+  for (const auto& name : active) on.insert(L.index_of(name));
+  const auto q = fit.index(parameter);
+  if (!q || fit.values.size() != L.base.size() + L.size)
+    throw_input_error("", 0, "parameter", "'{}' is not a parameter of the {} fit", parameter, model.name());
+  const bool free = *q < L.base.size() ? !L.base[*q].fixed : std::any_of(on.begin(), on.end(), [&](std::size_t e) {
+    return L.offset[e] <= *q && *q < L.offset[e] + L.effects[e].parameters.size();
+  });
+  if (!free) throw_input_error("", 0, "parameter", "'{}' is not free in this fit", parameter);
+  const CachedModel cached(model, obs);
+  return profile_of(cached, obs, L, on, fit, *q, def, level);
 }
 
 Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> obs, const DiagnoseDef& def) {

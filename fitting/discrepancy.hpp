@@ -113,6 +113,13 @@ public:
                        std::span<double> responses) const = 0;
 };
 
+// A parameter's profile-likelihood interval (profile_interval() below).
+struct ProfileInterval {
+  double lower = kNaN, upper = kNaN;
+  bool lower_at_bound = false, upper_at_bound = false;
+  std::string message;
+};
+
 struct DiagnoseDef {
   double alpha = 0.05;       // family-wise false-alarm rate for accepting an effect (Bonferroni)
   int max_rounds = 3;
@@ -122,6 +129,9 @@ struct DiagnoseDef {
   double loss_scale = 2.0;
   std::vector<std::string> candidates;  // effects to consider (names from the catalogue); empty: all
   double outlier_alpha = 0.01;  // step 7 below: family-wise over the rows (gross errors only); 0: no outlier step
+  // Every candidate's effect parameters get their 95 % profile-likelihood interval
+  // (CandidateScore::intervals), where the sigmas are given: a few dozen refits per parameter.
+  bool profile_intervals = false;
 };
 
 struct RangeDisagreement {
@@ -158,6 +168,7 @@ struct CandidateScore {
   double delta_aicc = 0;     // candidate - null (< 0 is better)
   double delta_bic = 0;
   bool significant = false;
+  std::vector<ProfileInterval> intervals;  // per parameter of the effect, with DiagnoseDef::profile_intervals
 };
 
 struct Round {
@@ -210,6 +221,18 @@ Diagnosis diagnose(const DiscrepancyModel& model, std::span<const Observation> o
 // its sigmas settle), the same bits. For a caller that scales the rows' noise by the null's
 // prediction before diagnosing.
 FitResult fit_null(const DiscrepancyModel& model, std::span<const Observation> observations, const DiagnoseDef& def = {});
+
+// The profile-likelihood interval of one parameter of a fit with the effects `active` on (a
+// Diagnosis' final_fit and added): the values at which the best fit with the parameter held there,
+// every other free parameter refitted from `fit`, has a chi-square within the chi-square quantile
+// (1 dof, `level`) of the fit's own; an end is the parameter's bound when the rise stays within it
+// there. The rows carry the sigmas the fit used. The standard error's interval assumes a quadratic
+// chi-square, which fails where the fit holds a parameter at a bound (the others' errors are then
+// conditional on it) or the model is strongly curved; this one does not. NaN ends, and `message`,
+// when a held fit fails.
+ProfileInterval profile_interval(const DiscrepancyModel& model, std::span<const Observation> observations, const FitResult& fit,
+                                 std::span<const std::string> active, std::string_view parameter, const DiagnoseDef& def = {},
+                                 double level = 0.95);
 
 // The error model that best explains residuals e (prediction - value) of the observations whose
 // sigma is not given, after a fit with k free parameters; their sigma is set from it, at their

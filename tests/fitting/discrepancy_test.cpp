@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Dense>
+
 #include "common/error.hpp"
 #include "fitting/discrepancy.hpp"
 #include "tests/fitting/flat_base.hpp"
@@ -110,6 +112,76 @@ TEST_CASE("discrepancy: serial and parallel candidates give the same diagnosis, 
   CHECK(a.added == b.added);
   CHECK(a.final_fit.values == b.final_fit.values);
   CHECK(a.evaluations > 0);
+}
+
+namespace {
+// The weighted least-squares estimate and standard error of y = a + b x + c x^2, in closed form.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> quadratic_fit(const std::vector<Observation>& obs) {
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(obs.size()), 3);
+  Eigen::VectorXd y(X.rows());
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    const auto& o = obs[static_cast<std::size_t>(i)];
+    X.row(i) << 1 / o.sigma, o.x / o.sigma, o.x * o.x / o.sigma;
+    y(i) = o.value / o.sigma;
+  }
+  const Eigen::Matrix3d C = (X.transpose() * X).inverse();
+  return {C * X.transpose() * y, C.diagonal().cwiseSqrt()};
+}
+
+// Toy with the bend's curvature bounded below by 0.
+class ConvexToy : public Toy {
+public:
+  std::vector<Effect> effects() const override {
+    auto e = Toy::effects();
+    e[0].parameters[0].lower = 0;
+    return e;
+  }
+};
+}  // namespace
+
+TEST_CASE("discrepancy: profile-likelihood intervals are the closed form's, on a bound too, where the standard error's are not") {
+  // Linear in its parameters, the chi-square is quadratic: the profile interval is estimate +- 1.96
+  // standard errors, for the bend's bounded curvature and for the base's open-ended slope.
+  const Toy toy;
+  const auto obs = data(0.05, 0, 5, 1);
+  const auto d = diagnose(toy, obs);
+  REQUIRE(d.added == std::vector<std::string>{"bend"});
+  const auto [theta, se] = quadratic_fit(obs);
+  const double z = std::sqrt(3.841458820694124);  // chi-square(1) at 0.95
+  const auto c = profile_interval(toy, obs, d.final_fit, d.added, "bend.c");
+  CHECK(c.message.empty());
+  CHECK(c.lower == approx(theta(2) - z * se(2)).epsilon(1e-4));
+  CHECK(c.upper == approx(theta(2) + z * se(2)).epsilon(1e-4));
+  CHECK_FALSE(c.lower_at_bound);
+  // Asked for, every candidate of every round has them: the bend's is the same, the kink's two.
+  const auto with = diagnose(toy, obs, {.profile_intervals = true});
+  for (const auto& s : with.rounds.front().ranking) {
+    REQUIRE(s.intervals.size() == (s.effect == "bend" ? 1 : 2));
+    if (s.effect == "bend") CHECK(s.intervals[0].upper == approx(c.upper).epsilon(1e-6));
+    for (const auto& i : s.intervals) CHECK(i.lower < i.upper);
+  }
+  CHECK(d.rounds.front().ranking.front().intervals.empty());  // not asked for
+  const auto b = profile_interval(toy, obs, d.final_fit, d.added, "b");
+  CHECK(b.lower == approx(theta(1) - z * se(1)).epsilon(1e-4));
+  CHECK(b.upper == approx(theta(1) + z * se(1)).epsilon(1e-4));
+  // A curvature below its bound: the fit holds it at 0 and its interval starts there. Its far end
+  // is where the held chi-square, (c - c_u)^2 / se^2 above the unbounded minimum, rises 3.84 above
+  // its value at 0: c_u + sqrt(c_u^2 + 3.84 se^2), nearer 0 than the 1.96 se a Wald interval takes.
+  const ConvexToy convex;
+  const auto concave = data(-0.01, 0, 5, 4);
+  const auto [theta_u, se_u] = quadratic_fit(concave);
+  REQUIRE(theta_u(2) < -3 * se_u(2));
+  const auto at_bound = fit_null(convex, concave);  // the bend absent is its best fit with c >= 0
+  const auto held = profile_interval(convex, concave, at_bound, std::vector<std::string>{"bend"}, "bend.c");
+  CHECK(held.lower == 0.0);
+  CHECK(held.lower_at_bound);
+  CHECK(held.upper == approx(theta_u(2) + std::sqrt(theta_u(2) * theta_u(2) + z * z * se_u(2) * se_u(2))).epsilon(1e-4));
+  CHECK(held.upper < z * se_u(2));
+  // Only a free parameter of the fit has an interval.
+  CHECK_THROWS_WITH_AS(profile_interval(toy, obs, d.final_fit, d.added, "kink.d"), doctest::Contains("'kink.d' is not free"),
+                       gbmlab::InputError);
+  CHECK_THROWS_WITH_AS(profile_interval(toy, obs, d.final_fit, d.added, "wobble"), doctest::Contains("'wobble' is not a parameter"),
+                       gbmlab::InputError);
 }
 
 TEST_CASE("discrepancy: bad requests are refused") {
