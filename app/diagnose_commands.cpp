@@ -161,14 +161,14 @@ void run_dem_trials(const TrialsOptions& o) {
   for (const auto& t : trials)
     if (t.truth != "none" && std::find(effects.begin(), effects.end(), t.truth) == effects.end()) effects.push_back(t.truth);
   std::string csv =
-      "truth,trial_seed,replicates,model_first_seed,tests_at_strain_limit,named,named_right,value,estimate,std_err,within_95ci,"
+      "truth,trial_seed,replicates,model_first_seed,tests_at_strain_limit,named,named_right,value,estimate,std_err,ci95_lower,ci95_upper,within_95ci,"
       "twin_lambda,twin_lambda_unfitted,twin_fitted_delta_chi2,twin_power,twin_named,null_restarted\n";
   int alarms = 0, none = 0;
   std::size_t at_limit = 0;
   for (const auto& t : trials) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.model_first_seed,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.truth, t.seed, t.replicates, t.model_first_seed,
                        t.at_strain_limit, t.named, t.named_right ? 1 : 0, t.value, csv_number(t.estimate), csv_number(t.std_err),
-                       t.within_ci ? 1 : 0, csv_number(t.lambda), csv_number(t.lambda_unfitted),
+                       csv_number(t.ci_lower), csv_number(t.ci_upper), t.within_ci ? 1 : 0, csv_number(t.lambda), csv_number(t.lambda_unfitted),
                        csv_number(t.twin_fitted), csv_number(t.power), t.twin_named, t.null_restarted ? 1 : 0);
     if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
     at_limit += t.at_strain_limit;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <ranges>
 #include <set>
 #include <stdexcept>
 
@@ -419,7 +420,7 @@ void DemGbmModel::train(Subspace& s) const {
       }
   };
   absorb(s);
-  for (const auto& [other_active, other] : subspaces_)
+  for (const auto& other : subspaces_ | std::views::values)
     if (other.get() != &s && nested(other->dims, other->keys, s.dims, s.keys)) absorb(*other);
   if (s.trained_u.size() < 3)
     throw NumericalFailure(fmt::format("dem-gbm {} model: fewer than three design points ran; see {}/evaluations/ for the failures",
@@ -439,7 +440,7 @@ void DemGbmModel::learn(std::span<const double> parameters, const std::string& l
   auto& s = subspace(active_of(effects_, def_.free.size(), parameters));
   std::lock_guard lock(mutex_);
   s.learned.push_back(std::move(e));
-  for (auto& [active, t] : subspaces_)
+  for (auto& t : subspaces_ | std::views::values)
     if (nested(s.dims, s.keys, t->dims, t->keys)) train(*t);
 }
 
@@ -450,7 +451,7 @@ void DemGbmModel::build() const {
 
 std::size_t DemGbmModel::surrogate_points(const std::string& model) const {
   std::lock_guard lock(mutex_);
-  for (const auto& [a, s] : subspaces_)
+  for (const auto& s : subspaces_ | std::views::values)
     if (s->name == model) return s->trained_u.size();
   return 0;
 }
@@ -458,14 +459,14 @@ std::size_t DemGbmModel::surrogate_points(const std::string& model) const {
 std::size_t DemGbmModel::dem_points() const {
   std::lock_guard lock(mutex_);
   std::size_t n = 0;
-  for (const auto& [a, s] : subspaces_) n += s->evaluations.size();
+  for (const auto& s : subspaces_ | std::views::values) n += s->evaluations.size();
   return n + simulated_;
 }
 
 std::size_t DemGbmModel::tests_at_strain_limit() const {
   std::lock_guard lock(mutex_);
   std::size_t n = 0;
-  for (const auto& [a, s] : subspaces_)
+  for (const auto& s : subspaces_ | std::views::values)
     for (const auto& e : s->evaluations) n += e.at_strain_limit;
   if (const auto it = subspaces_.find({}); it != subspaces_.end())
     for (const auto& e : it->second->scatter) n += e.at_strain_limit;
@@ -846,9 +847,11 @@ DemDiagnosis diagnose_dem_gbm(const rockmass::LabData& measured, DemDiagnoseDef 
   const auto measured_rows = out.observations;  // every pass sets their noise anew
   const auto given = fitting::given_parameters(model);
   std::map<std::string, double> base;  // the material as given: the null design's first point
+  auto with_intervals = serial(def.diagnose);
+  with_intervals.profile_intervals = true;  // the report's: every candidate's parameters, bound-held ones too
   for (std::size_t pass = 0;; ++pass) {
     out.observations = measured_rows;
-    std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, serial(def.diagnose));
+    std::tie(out.diagnosis, out.noise_scale_MPa) = diagnose_scaled(model, out.observations, with_intervals);
     auto& check = out.final_check;
     check = {};
     check.run = pass == 0 ? "confirm_final" : fmt::format("confirm_final_{}", pass + 1);
@@ -1051,7 +1054,10 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         if (it != f.names.end()) {
           const auto i = static_cast<std::size_t>(it - f.names.begin());
           trial.estimate = f.values[i], trial.std_err = f.std_err[i];
-          trial.within_ci = trial.named_right && std::abs(trial.estimate - trial.value) <= 1.96 * trial.std_err;
+          const auto ci = fitting::profile_interval(fit_model, obs, f, d.added, param, serial(def.diagnose));
+          trial.ci_lower = ci.lower, trial.ci_upper = ci.upper;
+          trial.within_ci = trial.named_right && ci.lower <= trial.value && trial.value <= ci.upper;
+          if (!ci.message.empty() && md.log) md.log(fmt::format("dem-gbm trial {} {}: no profile interval: {}", truth, t, ci.message));
         }
       }
       if (md.log)
@@ -1060,8 +1066,9 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
                            : std::isnan(trial.estimate) ? fmt::format(" ({} = {:.3g}, not fitted)", param, trial.value)
                            : std::isnan(trial.std_err)  ? fmt::format(" ({} = {:.3g}, estimate {:.3g}, no standard error: {})", param,
                                                                       trial.value, trial.estimate, d.final_fit.message)
-                                                        : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g})", param, trial.value,
-                                                                      trial.estimate, trial.std_err)));
+                                                        : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g}, 95 % profile interval {:.3g} to {:.3g})",
+                                                                      param, trial.value, trial.estimate, trial.std_err, trial.ci_lower,
+                                                                      trial.ci_upper)));
       out.push_back(trial);
     }
   return out;
@@ -1071,7 +1078,7 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
   std::vector<std::string> cols{"none"};
   cols.insert(cols.end(), effects.begin(), effects.end());
   std::string md = fmt::format(
-      "| hidden \\ named | {} | named right | parameter in its 95 % interval | expected from the test's power | twin names it |\n|---|",
+      "| hidden \\ named | {} | named right | parameter in its 95 % profile interval | expected from the test's power | twin names it |\n|---|",
       fmt::join(cols, " | "));
   for (std::size_t c = 0; c < cols.size() + 4; ++c) md += "---:|";
   md += "\n";

@@ -343,6 +343,9 @@ struct DemTrial {
   std::string truth, named;          // "none" when no effect; named "failed" when no replicate ran
   double value = 0;                  // the hidden effect's first parameter (fit coordinates)
   double estimate = std::numeric_limits<double>::quiet_NaN(), std_err = estimate;  // fitted; NaN when its effect was not named
+  // Its 95 % profile-likelihood interval (fitting::profile_interval; NaN when not named or a held
+  // fit failed), which within_ci tests: held at a bound, the standard error is conditional on it.
+  double ci_lower = estimate, ci_upper = estimate;
   bool named_right = false, within_ci = false;
   unsigned seed = 0;                 // of the first replicate
   unsigned model_first_seed = 1;     // the model's seeds: model_first_seed .. + its seeds - 1

@@ -17,6 +17,12 @@ namespace {
 using dem_diagnosis::DemDiagnosis;
 
 std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
+
+// "lower–upper", an end on the parameter's bound marked: there the chi-square stays within the quantile.
+std::string interval_text(const fitting::ProfileInterval& i) {
+  if (!i.message.empty()) return "no profile: " + i.message;
+  return fmt::format("{}{}–{}{}", g4(i.lower), i.lower_at_bound ? " (bound)" : "", g4(i.upper), i.upper_at_bound ? " (bound)" : "");
+}
 double z(double pred, const fitting::Observation& o) { return (pred - o.value) / o.sigma; }
 bool confirmed(const DemDiagnosis& d) { return !d.dem_final_responses.empty(); }
 // A confirmed response of row k, NaN where the run failed.
@@ -322,9 +328,13 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                        k + 1, round.active.empty() ? std::string("base") : fmt::format("base + {}", fmt::join(round.active, " + ")));
     for (const auto& s : round.ranking) {
       std::string fitted;
+      std::size_t p = 0;  // the effect's own parameters, in order: their profile intervals
       for (std::size_t q = 0; q < s.fit.names.size(); ++q)
-        if (s.fit.names[q].rfind(s.effect + ".", 0) == 0)
-          fitted += fmt::format("{} = {} ± {}; ", s.fit.names[q].substr(s.effect.size() + 1), g4(s.fit.values[q]), g4(s.fit.std_err[q]));
+        if (s.fit.names[q].rfind(s.effect + ".", 0) == 0) {
+          fitted += fmt::format("{} = {} ± {}", s.fit.names[q].substr(s.effect.size() + 1), g4(s.fit.values[q]), g4(s.fit.std_err[q]));
+          if (p < s.intervals.size()) fitted += fmt::format(" (95 %: {})", interval_text(s.intervals[p++]));
+          fitted += "; ";
+        }
       out += fmt::format("| {}{} | {} | {} | {:.2g} | {} | {} | {} | {} |\n", s.effect,
                          round.chosen && *round.chosen == s.effect ? " ⟵ chosen" : "", g4(s.delta_chi2), s.extra, s.p_value,
                          g4(s.delta_aicc), g4(s.delta_bic), s.significant ? "yes" : "no", fitted);

@@ -45,6 +45,22 @@ nlohmann::json points_json(std::span<const fitting::Observation> observations, c
   return points;
 }
 
+namespace {
+// A candidate's profile-likelihood intervals by parameter name (empty when not asked for).
+nlohmann::json profile_json(const fitting::CandidateScore& s) {
+  nlohmann::json out = nlohmann::json::object();
+  std::size_t q = 0;
+  for (const auto& name : s.fit.names) {
+    if (name.rfind(s.effect + ".", 0) != 0 || q >= s.intervals.size()) continue;
+    const auto& i = s.intervals[q++];
+    out[name] = {{"lower", number_or_null(i.lower)}, {"upper", number_or_null(i.upper)}, {"lower_at_bound", i.lower_at_bound},
+                 {"upper_at_bound", i.upper_at_bound}};
+    if (!i.message.empty()) out[name]["message"] = i.message;
+  }
+  return out;
+}
+}  // namespace
+
 nlohmann::json rounds_json(const fitting::Diagnosis& d) {
   using nlohmann::json;
   json rounds = json::array();
@@ -60,7 +76,8 @@ nlohmann::json rounds_json(const fitting::Diagnosis& d) {
                          {"delta_aicc", number_or_null(s.delta_aicc)},
                          {"delta_bic", number_or_null(s.delta_bic)},
                          {"significant", s.significant},
-                         {"parameters", fitted_parameters(s.fit)}});
+                         {"parameters", fitted_parameters(s.fit)},
+                         {"profile_95", profile_json(s)}});
     json ranges = json::array();
     for (const auto& g : round.where.ranges)
       ranges.push_back({{"group", g.group}, {"sigma3_from_MPa", g.x_from}, {"sigma3_to_MPa", g.x_to}, {"n", g.n},

@@ -25,7 +25,8 @@ nlohmann::json fitted_parameters(const fitting::FitResult& fit);
 nlohmann::json points_json(std::span<const fitting::Observation> observations, const fitting::Diagnosis& d);
 
 // The rounds of a diagnosis: per round the active effects, the null's chi2, where it disagrees,
-// and the candidates ranked with their scores and fitted parameters.
+// and the candidates ranked with their scores and fitted parameters (with their profile-likelihood
+// intervals, "profile_95", when the diagnosis computed them).
 nlohmann::json rounds_json(const fitting::Diagnosis& d);
 
 }  // namespace gbmlab::reports

@@ -280,6 +280,11 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   // scripts/dem_trials.sh reports the coverage.
   CHECK(damage.estimate > 0.2);
   CHECK(damage.within_ci);
+  // The interval within_ci tests is the profile likelihood's, around the estimate.
+  CHECK(damage.ci_lower <= damage.estimate);
+  CHECK(damage.estimate <= damage.ci_upper);
+  CHECK(damage.ci_lower <= damage.value);
+  CHECK(damage.value <= damage.ci_upper);
   MESSAGE("damage ", damage.value, " estimated ", damage.estimate, " +- ", damage.std_err, "; friction named ", of("boundary_friction").named);
   // Its noise-free twin: the test's power at the hidden value, and the twin names the damage too.
   CHECK(damage.lambda > 0);
@@ -564,12 +569,21 @@ TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates
   o.label = "ucs", o.group = "ucs", o.value = 20, o.sigma = 4, o.sigma_given = true;
   r.observations = {o};
   r.diagnosis.base_responses = {20}, r.diagnosis.final_responses = {18};
+  // A candidate with its profile interval: an end on the bound is marked as one.
+  fitting::CandidateScore friction;
+  friction.effect = "boundary_friction";
+  friction.fit.names = {"smooth_joint.c_b_Pa", "boundary_friction.phi_b_deg"}, friction.fit.values = {7, 41.5};
+  friction.fit.std_err = {0.1, 3.5};
+  friction.intervals = {{.lower = 35, .upper = 48.25, .lower_at_bound = true}};
+  r.diagnosis.rounds.push_back({.ranking = {friction}});
   r.dem_base_responses = {20.2}, r.dem_final_responses = {12};
   r.surrogate.chi2_before = 3.1, r.surrogate.chi2_after = 2.2;
   r.dem.chi2_before = 3.3, r.dem.chi2_after = 6.5;
   const auto worse = gbmlab::reports::dem_diagnosis_markdown(r);
   CHECK(worse.find("The DEM does not confirm the final fit") != std::string::npos);
   CHECK(worse.find("its chi-square is 6.5 against the base's 3.3") != std::string::npos);
+  CHECK(worse.find("phi_b_deg = 41.5 ± 3.5 (95 %: 35 (bound)–48.25);") != std::string::npos);
+  CHECK(gbmlab::reports::to_json(r)["rounds"][0]["ranking"][0]["profile_95"]["boundary_friction.phi_b_deg"]["upper"] == 48.25);
   r.dem.chi2_after = 3.0;  // confirmed: the DEM finds the final fit better too
   CHECK(gbmlab::reports::dem_diagnosis_markdown(r).find("does not confirm") == std::string::npos);
   // A refined fit: the pass that missed, and how the final fit fares against the surrogates.
