@@ -322,7 +322,8 @@ void add_diagnose_commands(CLI::App& app) {
                 "joins the design and the diagnosis reruns; 0: never")
       ->capture_default_str();
   d->footer("Effects of hb-gsi: interlock, disturbance, curvature, tension_cutoff, intermediate_stress (true-triaxial "
-            "rows). Measurement scatter: a sigma1_sd_MPa column is taken as given (chi-square tests); without one it is "
+            "rows). Measurement scatter: a sigma1_sd_MPa column is taken as given (chi-square tests), over sqrt(n) with an "
+            "n_specimens column (a suite's n_seeds: the row the mean of n specimens); without one it is "
             "estimated with every fit, sd^2 = sd_abs^2 + (c sigma1)^2, and effects are tested by F tests.\n"
             "Example: gbmlab diagnose --model hb-gsi --intact data/lab/wombeyan_intact.csv "
             "--measured data/lab/wombeyan_granulated.csv --out /tmp/diagnose\n"

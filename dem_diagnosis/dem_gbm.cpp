@@ -631,7 +631,7 @@ std::vector<fitting::Observation> dem_observations(const rockmass::LabData& meas
   for (const auto& p : measured.points) {
     fitting::Observation o;
     o.line = p.line, o.x = p.sigma3_MPa;
-    if (p.sd_MPa) o.sigma = *p.sd_MPa, o.sigma_given = true;
+    if (const auto e = p.error_MPa()) o.sigma = *e, o.sigma_given = true;
     if (p.test == rockmass::TestKind::tension) {
       o.group = "tension", o.value = -p.sigma3_MPa, o.label = "tension";
     } else if (p.test == rockmass::TestKind::ucs) {
@@ -1064,8 +1064,9 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
         md.log(fmt::format("dem-gbm trial {} {} (model seeds from {}): named {}{}", truth, t, trial.model_first_seed, trial.named,
                            truth == "none"              ? ""
                            : std::isnan(trial.estimate) ? fmt::format(" ({} = {:.3g}, not fitted)", param, trial.value)
-                           : std::isnan(trial.std_err)  ? fmt::format(" ({} = {:.3g}, estimate {:.3g}, no standard error: {})", param,
-                                                                      trial.value, trial.estimate, d.final_fit.message)
+                           : std::isnan(trial.std_err)  ? fmt::format(" ({} = {:.3g}, estimate {:.3g}, no standard error: {}; 95 % profile "
+                                                                      "interval {:.3g} to {:.3g})", param, trial.value, trial.estimate,
+                                                                      d.final_fit.message, trial.ci_lower, trial.ci_upper)
                                                         : fmt::format(" ({} = {:.3g}, estimate {:.3g} +- {:.2g}, 95 % profile interval {:.3g} to {:.3g})",
                                                                       param, trial.value, trial.estimate, trial.std_err, trial.ci_lower,
                                                                       trial.ci_upper)));

@@ -86,7 +86,7 @@ std::vector<fitting::Observation> observations_from(const LabData& intact, const
     o.x = p.sigma3_MPa;
     o.value = p.sigma1_MPa;
     o.sigma_given = p.sd_MPa.has_value();
-    o.sigma = p.sd_MPa.value_or(default_sigma_MPa(o.value));  // given, or where the error model starts
+    o.sigma = p.error_MPa().value_or(default_sigma_MPa(o.value));  // given, or where the error model starts
     o.line = p.line;
     o.label = fmt::format("intact {} sigma3={:g}", test_name(p.test), p.sigma3_MPa);
     obs.push_back(std::move(o));
@@ -100,7 +100,7 @@ std::vector<fitting::Observation> observations_from(const LabData& intact, const
     o.x2 = p.sigma2_MPa ? *p.sigma2_MPa - p.sigma3_MPa : 0.0;
     o.value = p.test == TestKind::tension ? p.sigma3_MPa : p.sigma1_MPa;
     o.sigma_given = p.sd_MPa.has_value();
-    o.sigma = p.sd_MPa.value_or(default_sigma_MPa(o.value));
+    o.sigma = p.error_MPa().value_or(default_sigma_MPa(o.value));
     if (p.test == TestKind::tension) {
       // One or two tensile strengths cannot estimate their own scatter; lab tension tests scatter
       // at 10 % or more (Brazilian and direct tests alike).

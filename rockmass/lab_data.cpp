@@ -24,6 +24,8 @@ LabData from_table(const CsvTable& table) {
   const auto c_basis = table.find_column("basis");
   const auto c2 = table.find_column("sigma2_MPa");
   const auto c_sd = table.find_column("sigma1_sd_MPa");
+  auto c_n = table.find_column("n_specimens");
+  if (!c_n) c_n = table.find_column("n_seeds");  // a gbmlab suite's file: the seeds are its specimens
 
   for (const auto& row : table.rows()) {
     TriaxialPoint p;
@@ -75,6 +77,11 @@ LabData from_table(const CsvTable& table) {
       p.sd_MPa = table.optional_number(row, *c_sd);
       if (p.sd_MPa && !(*p.sd_MPa > 0)) table.fail(row, *c_sd, "a standard deviation must be positive");
     }
+    if (c_n)
+      if (const auto n = table.optional_number(row, *c_n)) {
+        if (!(*n >= 1 && *n <= 1e6 && *n == std::floor(*n))) table.fail(row, *c_n, "a number of specimens is a whole number, at least 1");
+        p.n_specimens = static_cast<unsigned>(*n);
+      }
     if (p.sigma2_MPa) {
       if (p.test != TestKind::triaxial && p.test != TestKind::ucs)
         table.fail(row, *c2, "a tension row has no intermediate stress");
@@ -89,6 +96,11 @@ LabData from_table(const CsvTable& table) {
 }
 
 }  // namespace
+
+std::optional<double> TriaxialPoint::error_MPa() const {
+  if (!sd_MPa) return std::nullopt;
+  return *sd_MPa / std::sqrt(static_cast<double>(n_specimens));
+}
 
 std::string_view test_name(TestKind kind) {
   switch (kind) {

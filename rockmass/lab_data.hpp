@@ -8,7 +8,9 @@
 //
 // Only sigma3_MPa and sigma1_MPa are required. An optional `sigma1_sd_MPa` column gives each row's
 // measurement standard deviation (of sigma1, or of sigma3 = -sigma_t for a tension row); a
-// suite of simulated tests writes it. Without a `test` column the kind is inferred
+// suite of simulated tests writes it. An optional `n_specimens` column (`n_seeds` in a suite's
+// file) says a row is the mean of that many specimens and its sd their spread: the row's
+// measurement error is then sd / sqrt(n) (TriaxialPoint::error_MPa). Without a `test` column the kind is inferred
 // (sigma1 = 0 and sigma3 < 0: tension; sigma3 = 0: ucs; else triaxial). A `sigma2_MPa` column
 // marks true-triaxial rows (sigma2 != sigma3, sigma3 <= sigma2 <= sigma1): they are kept apart
 // (LabData::true_triaxial), since the conventional Hoek-Brown analyses ignore sigma2; the 3D
@@ -31,6 +33,9 @@ struct TriaxialPoint {
   double sigma1_MPa = 0;  // peak axial stress; 0 for a tension test
   std::optional<double> E_GPa;
   std::optional<double> sd_MPa;  // standard deviation of the measured value, when the file gives one
+  unsigned n_specimens = 1;       // specimens the value is the mean of; sd_MPa is their spread
+  // The measurement error of the value: sd_MPa / sqrt(n_specimens), the mean's; none without an sd.
+  std::optional<double> error_MPa() const;
   std::optional<double> sigma2_MPa;  // intermediate principal stress of a true-triaxial row
   std::string basis;      // e.g. reported | reconstructed | simulated
   std::size_t line = 0;   // line in the source file (0 when not from a file)

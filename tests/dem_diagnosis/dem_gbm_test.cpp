@@ -171,6 +171,14 @@ TEST_CASE("dem-gbm: the rows the DEM simulates, and no simulable row is an error
   CHECK(obs[4].x == 20);
   CHECK(response_name(obs[4]) == "sigma1_MPa@20");
   CHECK(skipped == std::vector<std::size_t>{5, 7});
+  for (const auto& o : obs) CHECK_FALSE(o.sigma_given);  // the noise is then the virtual specimen's (set_noise)
+  // A row's own sd, of the mean of n specimens: its error is the mean's.
+  const auto with_sd = rockmass::parse_lab_csv("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_specimens\nucs,0,20,3,9\ntriaxial,5,60,2,\n", "sd.csv");
+  const auto given = dem_observations(with_sd, 4);
+  REQUIRE(given.size() == 2);
+  CHECK(given[0].sigma_given);
+  CHECK(given[0].sigma == 1.0);
+  CHECK(given[1].sigma == 2.0);
   const auto polyaxial = rockmass::parse_lab_csv("test,sigma3_MPa,sigma2_MPa,sigma1_MPa\ntriaxial,5,10,80\ntriaxial,5,20,90\n", "tt.csv");
   CHECK(error_of([&] { dem_observations(polyaxial, 4); }).find("tt.csv: test: no row the 2D DEM can simulate") != std::string::npos);
   const auto no_ucs = rockmass::parse_lab_csv("test,sigma3_MPa,sigma1_MPa\ntriaxial,5,60\ntriaxial,10,90\n", "c.csv");

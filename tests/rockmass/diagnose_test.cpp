@@ -112,3 +112,15 @@ TEST_CASE("diagnose: data that cannot discriminate, or contradicts itself, is re
   const auto no_ucs = parse_lab_csv("sigma3_MPa,sigma1_MPa\n5,70\n10,90\n15,100\n20,120\n25,130\n", "no_ucs.csv");
   CHECK_THROWS_AS(diagnose_hb_gsi(intact, no_ucs), gbmlab::InputError);
 }
+
+TEST_CASE("diagnose: a row's sigma is its mean's error, sd / sqrt(n_specimens), as a suite's n_seeds gives it") {
+  const auto intact = parse_lab_csv("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_seeds\nucs,0,70,4,4\ntriaxial,10,140,6,1\n", "i.csv");
+  const auto measured = parse_lab_csv("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_specimens\nucs,0,20,3,9\ntriaxial,5,60,2,\n", "m.csv");
+  const auto obs = gbmlab::rockmass::observations_from(intact, measured);
+  REQUIRE(obs.size() == 4);
+  CHECK(obs[0].sigma == 2.0);  // 4 / sqrt(4)
+  CHECK(obs[1].sigma == 6.0);
+  CHECK(obs[2].sigma == 1.0);  // 3 / sqrt(9)
+  CHECK(obs[3].sigma == 2.0);
+  for (const auto& o : obs) CHECK(o.sigma_given);
+}

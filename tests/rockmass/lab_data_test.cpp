@@ -57,3 +57,21 @@ TEST_CASE("lab data: bad rows name file, line and column") {
   CHECK(error_of("test,sigma1_MPa\nucs,70\n").find("lab.csv:1: sigma3_MPa: missing column") == 0);
   CHECK(error_of(kHeader).find("no usable rows") != std::string::npos);
 }
+
+TEST_CASE("lab data: a row that is the mean of n specimens has the mean's error, sd / sqrt(n)") {
+  const auto d = parse_lab_csv("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_specimens\nucs,0,70,6,4\ntriaxial,10,120,3,\n"
+                               "triaxial,20,150,,3\n",
+                               "x");
+  REQUIRE(d.points.size() == 3);
+  CHECK(d.points[0].n_specimens == 4);
+  CHECK(d.points[0].error_MPa().value() == 3.0);  // 6 / sqrt(4)
+  CHECK(d.points[1].n_specimens == 1);             // no count: one specimen
+  CHECK(d.points[1].error_MPa().value() == 3.0);
+  CHECK_FALSE(d.points[2].error_MPa().has_value());  // a count without an sd gives no error
+  // A gbmlab suite's file counts its seeds.
+  const auto suite = parse_lab_csv("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_seeds\nucs,0,70,6,9\n", "triaxial.csv");
+  CHECK(suite.points[0].error_MPa().value() == 2.0);
+  CHECK(error_of("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_specimens\nucs,0,70,6,2.5\n") ==
+        "lab.csv:2: n_specimens: a number of specimens is a whole number, at least 1");
+  CHECK(error_of("test,sigma3_MPa,sigma1_MPa,sigma1_sd_MPa,n_specimens\nucs,0,70,6,0\n").find("lab.csv:2: n_specimens:") == 0);
+}
