@@ -12,10 +12,20 @@
 #   confinements (default all; at least 5: rows for the closure model's 5 parameters): 26 DEM points
 #   x 2 seeds x (2 + LEVELS) tests, ~1 h on 2 cores at 5 levels, ~2 h at 11 (a rerun with more
 #   levels runs only the new levels' tests)
+#   scripts/dem_marble_diagnosis.sh closure-lab-sd PERCENT [SIZE_MM]   the same on all levels with
+#   every lab row given sigma1_sd_MPa = PERCENT % of its strength (scripts/lab_with_sd.py; an
+#   assumed scatter, not data: what the diagnosis says when the lab's own scatter replaces the
+#   virtual specimen's), on the closure runs (kept: minutes) -> ..._closure_lab_sdPERCENT/
 # Runs are kept in runs/dem_marble_SIZE[_closure]/ (a rerun resumes); the report, with the crack
 # pictures of the base and the final model and their data -> reports/dem_diagnosis/marble_SIZE[_closure[_LEVELS_levels]]/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+measured=data/lab/wombeyan_granulated.csv
+lab_sd=
+if [[ ${1:-} == closure-lab-sd ]]; then
+  lab_sd=${2:?closure-lab-sd needs a PERCENT}
+  set -- closure "${3:-10x25}" 11
+fi
 if [[ ${1:-} == closure ]]; then
   size=${2:-10x25}
   effects=boundary_closure,boundary_friction
@@ -33,11 +43,16 @@ else
   report=$name
 fi
 runs=runs/dem_$name
+[ -z "$lab_sd" ] || report=${name}_lab_sd$lab_sd
 out=reports/dem_diagnosis/$report
 mkdir -p "$out" "$(dirname "$runs")"
+if [ -n "$lab_sd" ]; then
+  measured=$out/measured.csv
+  python3 scripts/lab_with_sd.py data/lab/wombeyan_granulated.csv "$lab_sd" "$measured"
+fi
 start=$(date +%s)
 build/gbmlab diagnose --model dem-gbm --material reports/calibration/granulated_35deg/calibrated.toml \
-  "${free[@]}" --measured data/lab/wombeyan_granulated.csv --effects "$effects" \
+  "${free[@]}" --measured "$measured" --effects "$effects" \
   --size-mm "$size" --seeds 2 --max-confinements "$levels" --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs"/diagnosis.{md,json,png,gp} "$runs"/disagreement.csv "$runs"/cracks{.gp,_base.png,_final.png,_base.dat,_final.dat,_base_grains.dat,_final_grains.dat} "$out/"
 echo "gbmlab dem marble diagnosis: $size mm, $effects, $(( $(date +%s) - start )) s -> $out/"
