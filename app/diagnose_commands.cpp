@@ -176,13 +176,14 @@ void run_dem_trials(const TrialsOptions& o) {
   const std::string md = fmt::format(
       "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds{}, "
       "measured data on seeds 1001+ ({} per row of a trial file); alpha = {}. Rows: the hidden effect; columns: "
-      "the first effect named. False alarms {}/{}. Compression tests of the trial files still hardening at the strain "
+      "the first effect named (named right with its exact 95 % interval). False alarms {}. Compression tests of the trial files still hardening at the strain "
       "limit, read there (the largest stress within it): {}.\n\n{}",
       o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds,
       o.model_seed_sets == 1 ? std::string(" (the same for every trial)")
                              : fmt::format(" per set, {} sets (trial t on set (t - 1) mod {}: seeds 1 + k {} ..)", o.model_seed_sets,
                                            o.model_seed_sets, o.dem.seeds),
-      o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha, alarms, none,
+      o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha,
+      fitting::rate_text(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)),
       at_limit, dem_diagnosis::dem_confusion_markdown(trials, effects));
   OutputSet out(o.out, o.force);
   out.add("confusion.md", md);

@@ -1101,7 +1101,8 @@ std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const st
     md += "| " + truth + " |";
     for (const auto& c : cols) md += fmt::format(" {} |", named[c]);
     const bool none = truth == "none";
-    md += fmt::format(" {}/{} | {} | {} | {} |\n", right, n, none ? std::string("-") : fmt::format("{}/{}", ci, n),
+    md += fmt::format(" {} | {} | {} | {} |\n", fitting::rate_text(static_cast<std::size_t>(right), static_cast<std::size_t>(n)),
+                      none ? std::string("-") : fmt::format("{}/{}", ci, n),
                       none || !twins ? std::string("-") : fmt::format("{:.1f}/{}", expected, twins),
                       none || !twins ? std::string("-") : fmt::format("{}/{}", twin_right, twins));
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <boost/math/distributions/non_central_chi_squared.hpp>
 #include <boost/math/distributions/non_central_f.hpp>
@@ -120,6 +121,19 @@ std::vector<PowerCurve> power_curves(const DiscrepancyModel& model, std::span<co
     out.push_back(std::move(c));
   }
   return out;
+}
+
+RateInterval rate_interval(std::size_t k, std::size_t n, double level) {
+  if (k > n || !(level > 0 && level < 1)) throw std::invalid_argument("rate_interval: k <= n and 0 < level < 1");
+  if (n == 0) return {};
+  const double tail = (1 - level) / 2, kk = static_cast<double>(k), nn = static_cast<double>(n);
+  return {k == 0 ? 0.0 : gsl_cdf_beta_Pinv(tail, kk, nn - kk + 1), k == n ? 1.0 : gsl_cdf_beta_Pinv(1 - tail, kk + 1, nn - kk)};
+}
+
+std::string rate_text(std::size_t k, std::size_t n) {
+  if (n == 0) return "0/0";
+  const auto r = rate_interval(k, n);
+  return fmt::format("{}/{} ({:.0f}–{:.0f} %)", k, n, 100 * r.lower, 100 * r.upper);
 }
 
 }  // namespace gbmlab::fitting

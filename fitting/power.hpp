@@ -77,4 +77,15 @@ struct PowerCurve {
 std::vector<PowerCurve> power_curves(const DiscrepancyModel& model, std::span<const Observation> observations,
                                      std::span<const double> base, const DiagnoseDef& def = {}, std::size_t points = 5);
 
+// The exact (Clopper-Pearson) interval of a rate seen k times in n trials, at `level`: the rates
+// under which k or more (for the lower end) or k or fewer (the upper) would be seen with
+// probability (1 - level) / 2; 0 at k = 0, 1 at k = n. On the 5-10 files of a confusion matrix's
+// row it bounds the rate rather than measures it (5 of 5: 48-100 %).
+struct RateInterval {
+  double lower = 0, upper = 1;
+};
+RateInterval rate_interval(std::size_t k, std::size_t n, double level = 0.95);
+// "k/n (lower-upper %)", the 95 % interval in whole percents; "0/0" with no trials.
+std::string rate_text(std::size_t k, std::size_t n);
+
 }  // namespace gbmlab::fitting

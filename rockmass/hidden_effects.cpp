@@ -261,7 +261,7 @@ std::string confusion_markdown(const HiddenEffectSummary& s) {
     const auto& row = s.confusion.at(truth);
     for (const auto& named : columns) out += fmt::format(" {} |", row.count(named) ? row.at(named) : 0);
     const int n = s.trials.at(truth);
-    out += fmt::format(" {}/{} | {} |\n", s.named_right.at(truth), n,
+    out += fmt::format(" {} | {} |\n", fitting::rate_text(static_cast<std::size_t>(s.named_right.at(truth)), static_cast<std::size_t>(n)),
                        truth == "none" ? std::string("–") : fmt::format("{}/{}", s.recovered.at(truth), n));
   }
   return out;

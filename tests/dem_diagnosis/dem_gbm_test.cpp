@@ -254,8 +254,9 @@ TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran, lists those
   trials[3].power = 0.45, trials[3].twin_named = "none", trials[3].null_restarted = true;
   const auto md = dem_confusion_markdown(trials, {"boundary_damage"});
   CHECK(md.find("in 1 of 3 files") != std::string::npos);
-  CHECK(md.find("| none | 1 | 0 | 1/1 | - | - | - |") != std::string::npos);
-  CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 | 1/2 | 1.4/2 | 1/2 |") != std::string::npos);
+  // Named right with its exact 95 % interval (1 of 1: 2.5-100 %; 1 of 2: 1.3-98.7 %).
+  CHECK(md.find("| none | 1 | 0 | 1/1 (3–100 %) | - | - | - |") != std::string::npos);
+  CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 (1–99 %) | 1/2 | 1.4/2 | 1/2 |") != std::string::npos);
   CHECK(md.find("1 trial(s) not counted") != std::string::npos);
   CHECK(md.find("- none from seed 1004: no peak before the strain limit") != std::string::npos);
 }

@@ -246,3 +246,23 @@ TEST_CASE("power: a twin needs every row's sigma and a candidate effect") {
   obs[3].sigma_given = false;
   CHECK_THROWS_WITH_AS(noise_free_twin(toy, obs, truth(0.01), "bend"), doctest::Contains("every row's sigma given"), gbmlab::InputError);
 }
+
+TEST_CASE("power: a rate's exact interval is the one whose binomial tails are 2.5 % each") {
+  for (const auto& [k, n] : {std::pair<std::size_t, std::size_t>{0, 5}, {5, 5}, {1, 10}, {2, 35}, {20, 27}, {3, 5}}) {
+    const auto r = rate_interval(k, n);
+    CHECK(r.lower < static_cast<double>(k) / static_cast<double>(n) + 1e-12);
+    CHECK(r.upper > static_cast<double>(k) / static_cast<double>(n) - 1e-12);
+    const auto kk = static_cast<unsigned>(k), nn = static_cast<unsigned>(n);
+    if (k > 0) CHECK(gsl_cdf_binomial_Q(kk - 1, r.lower, nn) == approx(0.025).epsilon(1e-6));  // P(X >= k) at the lower end
+    else CHECK(r.lower == 0.0);
+    if (k < n) CHECK(gsl_cdf_binomial_P(kk, r.upper, nn) == approx(0.025).epsilon(1e-6));  // P(X <= k) at the upper end
+    else CHECK(r.upper == 1.0);
+  }
+  // Closed forms at the ends: 0 of n up to 1 - 0.025^(1/n), n of n from 0.025^(1/n).
+  CHECK(rate_interval(0, 5).upper == approx(1 - std::pow(0.025, 0.2)));
+  CHECK(rate_interval(5, 5).lower == approx(std::pow(0.025, 0.2)));
+  CHECK(rate_text(2, 35) == "2/35 (1–19 %)");  // 0.70-19.2 %
+  CHECK(rate_text(5, 5) == "5/5 (48–100 %)");
+  CHECK(rate_text(0, 0) == "0/0");
+  CHECK_THROWS_AS(rate_interval(3, 2), std::invalid_argument);
+}
