@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <iterator>
+#include <sstream>
 #include <thread>
 #include <filesystem>
 #include <fstream>
@@ -171,6 +172,17 @@ TEST_CASE("cli: diagnose-trials writes no NaN into trials.csv: a parameter not f
   CHECK(csv.find("nan") == std::string::npos);
   CHECK(csv.find("proportional-10%,interlock,16,none,0,0,") != std::string::npos);
   CHECK(csv.find(",,,,,0,0\n") != std::string::npos);  // std_err, size_z, size_lrt, test_power empty
+  // The rates come with their exact 95 % intervals (fitting::rate_text): 16 files bound a rate, they do not measure it.
+  std::ifstream md_in(dir / "t" / "confusion.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  int alarms = 0;
+  std::istringstream rows(csv);
+  for (std::string line; std::getline(rows, line);)
+    if (line.rfind("proportional-10%,none,", 0) == 0) alarms += line.find(",none,", line.find(',', 22)) != line.find(',', 22);
+  CHECK(md.find("False alarms " + std::to_string(alarms) + "/16 = ") != std::string::npos);
+  CHECK(md.find("% (exact 95 % interval ") != std::string::npos);
+  CHECK(md.find("| interlock |") != std::string::npos);
+  CHECK(md.find("/16 (") != md.rfind("/16 ("));  // every row's rate has one
 }
 
 TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any DEM run, naming the reason") {
