@@ -249,7 +249,7 @@ void run_trials(const TrialsOptions& o) {
     const auto with_aside = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.set_aside > 0; });
     const auto found = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.outlier_found; });
     md += fmt::format("\n## {}\n\n{}. {}. A row set aside as an outlier in {} of {} files{}.\n\n{}", v.name, variant_text(v),
-                      none ? fmt::format("False alarms {}/{} = {:.1f} % (exact 95 % interval {:.0f}–{:.0f} %){}", alarms, none, 100.0 * alarms / none,
+                      none ? fmt::format("False alarms {}/{} = {:.1f} % (exact 95 % interval {:.1f}–{:.1f} %){}", alarms, none, 100.0 * alarms / none,
                                          100 * fitting::rate_interval(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)).lower,
                                          100 * fitting::rate_interval(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)).upper,
                                          refused ? fmt::format(", {} refused", refused) : "")

@@ -133,7 +133,8 @@ RateInterval rate_interval(std::size_t k, std::size_t n, double level) {
 std::string rate_text(std::size_t k, std::size_t n) {
   if (n == 0) return "0/0";
   const auto r = rate_interval(k, n);
-  return fmt::format("{}/{} ({:.0f}–{:.0f} %)", k, n, 100 * r.lower, 100 * r.upper);
+  const int digits = n >= 100 ? 1 : 0;  // hundreds of files resolve tenths of a percent
+  return fmt::format("{}/{} ({:.{}f}–{:.{}f} %)", k, n, 100 * r.lower, digits, 100 * r.upper, digits);
 }
 
 }  // namespace gbmlab::fitting

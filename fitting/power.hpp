@@ -85,7 +85,7 @@ struct RateInterval {
   double lower = 0, upper = 1;
 };
 RateInterval rate_interval(std::size_t k, std::size_t n, double level = 0.95);
-// "k/n (lower-upper %)", the 95 % interval in whole percents; "0/0" with no trials.
+// "k/n (lower-upper %)", the 95 % interval in whole percents (tenths from 100 trials); "0/0" with none.
 std::string rate_text(std::size_t k, std::size_t n);
 
 }  // namespace gbmlab::fitting

@@ -263,6 +263,7 @@ TEST_CASE("power: a rate's exact interval is the one whose binomial tails are 2.
   CHECK(rate_interval(5, 5).lower == approx(std::pow(0.025, 0.2)));
   CHECK(rate_text(2, 35) == "2/35 (1–19 %)");  // 0.70-19.2 %
   CHECK(rate_text(5, 5) == "5/5 (48–100 %)");
+  CHECK(rate_text(18, 600).rfind("18/600 (1.", 0) == 0);  // tenths of a percent from 100 trials
   CHECK(rate_text(0, 0) == "0/0");
   CHECK_THROWS_AS(rate_interval(3, 2), std::invalid_argument);
 }
