@@ -248,10 +248,10 @@ void run_trials(const TrialsOptions& o) {
       else if (t.truth == "none") ++none, alarms += t.named != "none";
     const auto with_aside = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.set_aside > 0; });
     const auto found = std::count_if(s.outcomes.begin(), s.outcomes.end(), [](const auto& t) { return t.outlier_found; });
+    const auto alarm_rate = fitting::rate_interval(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none));
     md += fmt::format("\n## {}\n\n{}. {}. A row set aside as an outlier in {} of {} files{}.\n\n{}", v.name, variant_text(v),
                       none ? fmt::format("False alarms {}/{} = {:.1f} % (exact 95 % interval {:.1f}–{:.1f} %){}", alarms, none, 100.0 * alarms / none,
-                                         100 * fitting::rate_interval(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)).lower,
-                                         100 * fitting::rate_interval(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)).upper,
+                                         100 * alarm_rate.lower, 100 * alarm_rate.upper,
                                          refused ? fmt::format(", {} refused", refused) : "")
                            : std::string("No files without an effect diagnosed"),
                       with_aside, s.outcomes.size(),

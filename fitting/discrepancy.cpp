@@ -514,7 +514,6 @@ ProfileInterval profile_of(const CachedModel& cached, std::span<const Observatio
   return out;
 }
 
-
 std::pair<Diagnosis, std::optional<RowTest>> diagnose_rows(const DiscrepancyModel& model, std::span<const Observation> obs,
                                                            const DiagnoseDef& def) {
   const Layout L = layout_of(model);
