@@ -46,7 +46,7 @@ nlohmann::json points_json(std::span<const fitting::Observation> observations, c
 }
 
 namespace {
-// A candidate's profile-likelihood intervals by parameter name (empty when not asked for).
+// A candidate's profile-likelihood intervals by parameter name.
 nlohmann::json profile_json(const fitting::CandidateScore& s) {
   nlohmann::json out = nlohmann::json::object();
   std::size_t q = 0;
@@ -66,7 +66,7 @@ nlohmann::json rounds_json(const fitting::Diagnosis& d) {
   json rounds = json::array();
   for (const auto& round : d.rounds) {
     json ranking = json::array();
-    for (const auto& s : round.ranking)
+    for (const auto& s : round.ranking) {
       ranking.push_back({{"effect", s.effect},
                          {"delta_chi2", number_or_null(s.delta_chi2)},
                          {"extra_parameters", s.extra},
@@ -76,8 +76,9 @@ nlohmann::json rounds_json(const fitting::Diagnosis& d) {
                          {"delta_aicc", number_or_null(s.delta_aicc)},
                          {"delta_bic", number_or_null(s.delta_bic)},
                          {"significant", s.significant},
-                         {"parameters", fitted_parameters(s.fit)},
-                         {"profile_95", profile_json(s)}});
+                         {"parameters", fitted_parameters(s.fit)}});
+      if (!s.intervals.empty()) ranking.back()["profile_95"] = profile_json(s);  // when the diagnosis computed them
+    }
     json ranges = json::array();
     for (const auto& g : round.where.ranges)
       ranges.push_back({{"group", g.group}, {"sigma3_from_MPa", g.x_from}, {"sigma3_to_MPa", g.x_to}, {"n", g.n},
