@@ -113,6 +113,12 @@ struct Layout {
       if (effects[k].name == effect) return k;
     throw_input_error("", 0, "effect", "unknown effect '{}'", effect);
   }
+  // The effect whose parameter sits at full-vector index v (>= base.size()).
+  std::size_t effect_at(std::size_t v) const {
+    std::size_t e = 0;
+    while (e + 1 < effects.size() && offset[e + 1] <= v) ++e;
+    return e;
+  }
 };
 
 std::size_t free_base(const Layout& L) {
@@ -158,8 +164,7 @@ FitResult fit_active(const CachedModel& model, std::span<const Observation> obs,
 
   std::vector<std::vector<double>> choices;
   for (std::size_t v : varying) {
-    std::size_t e = 0;
-    while (e + 1 < L.effects.size() && L.offset[e + 1] <= v) ++e;
+    const std::size_t e = L.effect_at(v);
     const auto& ep = L.effects[e].parameters[v - L.offset[e]];
     if (fresh && *fresh == e && !ep.starts.empty())
       choices.push_back(ep.starts);
@@ -462,13 +467,13 @@ ProfileInterval profile_of(const CachedModel& cached, std::span<const Observatio
   if (q < L.base.size()) {
     lower = L.base[q].lower, upper = L.base[q].upper;
   } else {
-    std::size_t e = 0;
-    while (e + 1 < L.effects.size() && L.offset[e + 1] <= q) ++e;
-    lower = L.effects[e].parameters[q - L.offset[e]].lower, upper = L.effects[e].parameters[q - L.offset[e]].upper;
+    const std::size_t e = L.effect_at(q);
+    const auto& ep = L.effects[e].parameters[q - L.offset[e]];
+    lower = ep.lower, upper = ep.upper;
   }
   const double estimate = fit.values[q];
   const auto at = fit_active(cached, obs, L, on, fit.values, def);
-  if (at.values.empty() || !std::isfinite(at.rss)) return {.message = "the fit itself does not evaluate"};
+  if (at.values.empty() || !std::isfinite(at.rss)) return {.parameter = fit.names[q], .message = "the fit itself does not evaluate"};
   // The fit may go a little lower from where it stopped: the profile's floor is the lower of the two.
   const double floor = std::min(at.rss, fit.rss), threshold = gsl_cdf_chisq_Pinv(level, 1);
   std::string failed;
@@ -483,6 +488,7 @@ ProfileInterval profile_of(const CachedModel& cached, std::span<const Observatio
     return held.rss - floor - threshold;
   };
   ProfileInterval out;
+  out.parameter = fit.names[q];
   auto end = [&](double bound, double& value, bool& at_bound) {
     if (bound == estimate) {
       value = bound, at_bound = true;

@@ -115,6 +115,7 @@ public:
 
 // A parameter's profile-likelihood interval (profile_interval() below).
 struct ProfileInterval {
+  std::string parameter;  // its name in the fit (FitResult::names), e.g. "boundary_friction.phi_b_deg"
   double lower = kNaN, upper = kNaN;
   bool lower_at_bound = false, upper_at_bound = false;
   std::string message;

@@ -1,5 +1,6 @@
 #include "reports/dem_diagnosis_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -328,11 +329,12 @@ std::string dem_diagnosis_markdown(const DemDiagnosis& r) {
                        k + 1, round.active.empty() ? std::string("base") : fmt::format("base + {}", fmt::join(round.active, " + ")));
     for (const auto& s : round.ranking) {
       std::string fitted;
-      std::size_t p = 0;  // the effect's own parameters, in order: their profile intervals
       for (std::size_t q = 0; q < s.fit.names.size(); ++q)
         if (s.fit.names[q].rfind(s.effect + ".", 0) == 0) {
           fitted += fmt::format("{} = {} ± {}", s.fit.names[q].substr(s.effect.size() + 1), g4(s.fit.values[q]), g4(s.fit.std_err[q]));
-          if (p < s.intervals.size()) fitted += fmt::format(" (95 %: {})", interval_text(s.intervals[p++]));
+          const auto i = std::find_if(s.intervals.begin(), s.intervals.end(),
+                                      [&](const auto& x) { return x.parameter == s.fit.names[q]; });
+          if (i != s.intervals.end()) fitted += fmt::format(" (95 %: {})", interval_text(*i));
           fitted += "; ";
         }
       out += fmt::format("| {}{} | {} | {} | {:.2g} | {} | {} | {} | {} |\n", s.effect,

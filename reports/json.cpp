@@ -49,13 +49,10 @@ namespace {
 // A candidate's profile-likelihood intervals by parameter name.
 nlohmann::json profile_json(const fitting::CandidateScore& s) {
   nlohmann::json out = nlohmann::json::object();
-  std::size_t q = 0;
-  for (const auto& name : s.fit.names) {
-    if (name.rfind(s.effect + ".", 0) != 0 || q >= s.intervals.size()) continue;
-    const auto& i = s.intervals[q++];
-    out[name] = {{"lower", number_or_null(i.lower)}, {"upper", number_or_null(i.upper)}, {"lower_at_bound", i.lower_at_bound},
-                 {"upper_at_bound", i.upper_at_bound}};
-    if (!i.message.empty()) out[name]["message"] = i.message;
+  for (const auto& i : s.intervals) {
+    out[i.parameter] = {{"lower", number_or_null(i.lower)}, {"upper", number_or_null(i.upper)}, {"lower_at_bound", i.lower_at_bound},
+                        {"upper_at_bound", i.upper_at_bound}};
+    if (!i.message.empty()) out[i.parameter]["message"] = i.message;
   }
   return out;
 }

@@ -68,8 +68,8 @@ private:
 // Lab rows as observations: the intact file's compression rows (groups intact_ucs,
 // intact_triaxial; its tension rows are left out, see DegradationDef::intact_tension) and every
 // measured row. sigma: the row's own measurement error when the file gives one (column
-// sigma1_sd_MPa, over sqrt(n_specimens): TriaxialPoint::error_MPa), else the error model estimated with the fit (fitting::ErrorModel), starting
-// from default_sigma_MPa. True-triaxial rows are observations too: x = sigma3, x2 = sigma2 - sigma3.
+// sigma1_sd_MPa, over sqrt(n_specimens): TriaxialPoint::error_MPa), else the error model
+// estimated with the fit (fitting::ErrorModel), starting from default_sigma_MPa. True-triaxial rows are observations too: x = sigma3, x2 = sigma2 - sigma3.
 std::vector<fitting::Observation> observations_from(const LabData& intact, const LabData& measured);
 bool is_intact(const fitting::Observation& o);
 double default_sigma_MPa(double value);  // 3 % of sigma1 (>= 0.5 MPa); tension 10 % (>= 0.01 MPa)

@@ -10,8 +10,8 @@
 // measurement standard deviation (of sigma1, or of sigma3 = -sigma_t for a tension row); a
 // suite of simulated tests writes it. An optional `n_specimens` column (`n_seeds` in a suite's
 // file) says a row is the mean of that many specimens and its sd their spread: the row's
-// measurement error is then sd / sqrt(n) (TriaxialPoint::error_MPa). Without a `test` column the kind is inferred
-// (sigma1 = 0 and sigma3 < 0: tension; sigma3 = 0: ucs; else triaxial). A `sigma2_MPa` column
+// measurement error is then sd / sqrt(n) (TriaxialPoint::error_MPa). Without a `test` column the
+// kind is inferred (sigma1 = 0 and sigma3 < 0: tension; sigma3 = 0: ucs; else triaxial). A `sigma2_MPa` column
 // marks true-triaxial rows (sigma2 != sigma3, sigma3 <= sigma2 <= sigma1): they are kept apart
 // (LabData::true_triaxial), since the conventional Hoek-Brown analyses ignore sigma2; the 3D
 // criterion (hoek_brown_3d.hpp) and the diagnosis read them. Leading '#' lines are provenance.

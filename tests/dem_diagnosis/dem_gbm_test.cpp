@@ -583,7 +583,7 @@ TEST_CASE("dem-gbm: the report says when the DEM does not confirm the surrogates
   friction.effect = "boundary_friction";
   friction.fit.names = {"smooth_joint.c_b_Pa", "boundary_friction.phi_b_deg"}, friction.fit.values = {7, 41.5};
   friction.fit.std_err = {0.1, 3.5};
-  friction.intervals = {{.lower = 35, .upper = 48.25, .lower_at_bound = true}};
+  friction.intervals = {{.parameter = "boundary_friction.phi_b_deg", .lower = 35, .upper = 48.25, .lower_at_bound = true}};
   r.diagnosis.rounds.push_back({.ranking = {friction}});
   r.dem_base_responses = {20.2}, r.dem_final_responses = {12};
   r.surrogate.chi2_before = 3.1, r.surrogate.chi2_after = 2.2;

@@ -150,6 +150,7 @@ TEST_CASE("discrepancy: profile-likelihood intervals are the closed form's, on a
   const double z = std::sqrt(3.841458820694124);  // chi-square(1) at 0.95
   const auto c = profile_interval(toy, obs, d.final_fit, d.added, "bend.c");
   CHECK(c.message.empty());
+  CHECK(c.parameter == "bend.c");
   CHECK(c.lower == approx(theta(2) - z * se(2)).epsilon(1e-4));
   CHECK(c.upper == approx(theta(2) + z * se(2)).epsilon(1e-4));
   CHECK_FALSE(c.lower_at_bound);
