@@ -139,6 +139,7 @@ struct TrialsOptions {
   DemOptions dem;
   std::vector<std::string> effects, hidden;
   std::vector<double> sigma3_MPa{0, 5, 10, 20};
+  std::vector<double> hidden_fraction;
 };
 
 void run_dem_trials(const TrialsOptions& o) {
@@ -153,6 +154,8 @@ void run_dem_trials(const TrialsOptions& o) {
   td.trials = o.seeds;
   td.replicates = o.replicates;
   td.model_seed_sets = o.model_seed_sets;
+  td.hidden = o.hidden;
+  if (!o.hidden_fraction.empty()) td.hidden_fraction = {o.hidden_fraction.front(), o.hidden_fraction.back()};
   td.diagnose = diagnose_def(o.alpha, o.effects);
   td.diagnose.max_rounds = o.dem.rounds;
   const auto trials = dem_diagnosis::run_dem_trials(td);
@@ -173,17 +176,20 @@ void run_dem_trials(const TrialsOptions& o) {
     if (t.truth == "none" && t.named != "failed") ++none, alarms += t.named != "none";
     at_limit += t.at_strain_limit;
   }
+  const auto [lo, hi] = td.hidden_fraction;
   const std::string md = fmt::format(
-      "# Hidden-effect trials of the DEM diagnosis\n\n{} trials per effect and {} without one; specimens {} mm, {} model seeds{}, "
+      "# Hidden-effect trials of the DEM diagnosis\n\n{}; hidden values {} of the way from absent to the far bound; specimens {} mm, {} model seeds{}, "
       "measured data on seeds 1001+ ({} per row of a trial file); alpha = {}. Rows: the hidden effect; columns: "
       "the first effect named (named right with its exact 95 % interval). False alarms {}. Compression tests of the trial files still hardening at the strain "
       "limit, read there (the largest stress within it): {}.\n\n{}",
-      o.seeds, o.seeds, o.dem.size_mm, o.dem.seeds,
+      o.hidden.empty() ? fmt::format("{} trials per effect and {} without one", o.seeds, o.seeds)
+                       : fmt::format("{} trials of each of {}", o.seeds, fmt::join(o.hidden, ", ")),
+      lo == hi ? fmt::format("at {:.3g}", lo) : fmt::format("spread from {:.3g} to {:.3g}", lo, hi), o.dem.size_mm, o.dem.seeds,
       o.model_seed_sets == 1 ? std::string(" (the same for every trial)")
                              : fmt::format(" per set, {} sets (trial t on set (t - 1) mod {}: seeds 1 + k {} ..)", o.model_seed_sets,
                                            o.model_seed_sets, o.dem.seeds),
       o.replicates == 1 ? std::string("one specimen") : fmt::format("{} specimens", o.replicates), o.alpha,
-      fitting::rate_text(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)),
+      none ? fitting::rate_text(static_cast<std::size_t>(alarms), static_cast<std::size_t>(none)) : std::string("not tried (no file without an effect)"),
       at_limit, dem_diagnosis::dem_confusion_markdown(trials, effects));
   OutputSet out(o.out, o.force);
   out.add("confusion.md", md);
@@ -205,10 +211,8 @@ std::string variant_text(const rockmass::TrialVariant& v) {
 
 void run_trials(const TrialsOptions& o) {
   if (o.seeds < 1) throw_input_error("", 0, "--seeds", "must be at least 1");
-  if (o.model == "dem-gbm") {
-    if (!o.hidden.empty()) throw_input_error("", 0, "--hidden", "is for hb-gsi; dem-gbm hides and tries --effects");
-    return run_dem_trials(o);
-  }
+  if (o.model == "dem-gbm") return run_dem_trials(o);
+  if (!o.hidden_fraction.empty()) throw_input_error("", 0, "--hidden-fraction", "is for dem-gbm");
   if (o.replicates != 1) throw_input_error("", 0, "--replicates", "is for dem-gbm; hb-gsi's replicates come with --variants");
   if (o.model_seed_sets != 1) throw_input_error("", 0, "--model-seed-sets", "is for dem-gbm");
   std::vector<rockmass::TrialVariant> chosen;
@@ -354,8 +358,14 @@ void add_diagnose_commands(CLI::App& app) {
   tr->add_flag("--json", t->as_json, "print every trial as JSON (default: the confusion matrix in Markdown)");
   add_dem_options(tr, t->dem, false);
   tr->add_option("--effects", t->effects, "dem-gbm: the effects to hide and to try (default: the catalogue)")->delimiter(',');
-  tr->add_option("--hidden", t->hidden, "hb-gsi: the hidden effects of the files, none among them (default: none and all)")
+  tr->add_option("--hidden", t->hidden,
+                 "the hidden effects of the files, none among them (default: none and all; dem-gbm: of --effects)")
       ->delimiter(',');
+  tr->add_option("--hidden-fraction", t->hidden_fraction,
+                 "dem-gbm: LO,HI: the hidden values from LO to HI of the way from absent to the far bound, spread over the "
+                 "trials (one value: all there; default 0.4,0.9)")
+      ->delimiter(',')
+      ->expected(1, 2);
   tr->add_option("--replicates", t->replicates, "dem-gbm: specimens per row of a trial file, each its own row (a lab's replicates)")
       ->capture_default_str();
   tr->add_option("--model-seed-sets", t->model_seed_sets,

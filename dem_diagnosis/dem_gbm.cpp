@@ -955,6 +955,10 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
     if (s3 > 0) shape.push_back({fmt::format("triaxial sigma3={:g}", s3), "triaxial", s3, 0, 1});
   }
   if (def.model_seed_sets < 1) throw_input_error("", 0, "--model-seed-sets", "at least one set of model seeds");
+  const auto [fraction_lo, fraction_hi] = def.hidden_fraction;
+  if (!(0 < fraction_lo && fraction_lo <= fraction_hi && fraction_hi <= 1))
+    throw_input_error("", 0, "--hidden-fraction", "wants 0 < first <= second <= 1 (the way from absent to the far bound), got {} and {}",
+                      fraction_lo, fraction_hi);
   if (def.model_seed_sets * def.model.seeds > kMeasuredSeedBase)
     throw_input_error("", 0, "--model-seed-sets", "{} sets of {} model seeds reach seed {}, where the measured files start",
                       def.model_seed_sets, def.model.seeds, kMeasuredSeedBase + 1);
@@ -971,11 +975,21 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
   const std::size_t k = md.free.size() + largest_candidate(model.catalogue());
   if (shape.size() < k + 2)
     throw_input_error("", 0, "--sigma3-MPa", "{} responses cannot discriminate {} parameters: give more confinements", shape.size(), k);
+  std::vector<std::string> truths{"none"};
+  for (const auto& e : model.catalogue()) truths.push_back(e.name);
+  for (const auto& h : def.hidden)
+    if (std::find(truths.begin(), truths.end(), h) == truths.end())
+      throw_input_error("", 0, "--hidden", "'{}' is neither none nor a candidate of this diagnosis ({})", h, fmt::join(truths, ", "));
+  if (!def.hidden.empty())
+    std::erase_if(truths, [&](const std::string& x) { return std::find(def.hidden.begin(), def.hidden.end(), x) == def.hidden.end(); });
+  // Trial files at other fractions than the default are runs of their own, not reruns of its.
+  const std::string at_fraction =
+      def.hidden_fraction == DemTrialsDef{}.hidden_fraction ? ""
+      : fraction_lo == fraction_hi                          ? fmt::format("_at{:.3g}", fraction_lo)
+                                                            : fmt::format("_at{:.3g}-{:.3g}", fraction_lo, fraction_hi);
   for (const auto& m : models) m->build();
   const auto given = fitting::given_parameters(model);
   std::vector<DemTrial> out;
-  std::vector<std::string> truths{"none"};
-  for (const auto& e : model.catalogue()) truths.push_back(e.name);
   for (const auto& truth : truths)
     for (unsigned t = 1; t <= def.trials; ++t) {
       DemTrial trial;
@@ -985,9 +999,8 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       std::size_t at = md.free.size();
       for (const auto& e : model.catalogue()) {
         if (e.name == truth) {
-          // The hidden value: from 40 % to 90 % of the way from absent to the far bound (the
-          // parameters that move with the first at the same fraction of theirs).
-          const double frac = 0.4 + 0.5 * (def.trials > 1 ? (t - 1.0) / (def.trials - 1.0) : 0.5);
+          // The hidden value (the parameters that move with the first at the same fraction of theirs).
+          const double frac = fraction_lo + (fraction_hi - fraction_lo) * (def.trials > 1 ? (t - 1.0) / (def.trials - 1.0) : 0.5);
           for (std::size_t j = 0; j < e.parameters.size(); ++j)
             if (const auto& q = e.parameters[j]; j == 0 || q.with_first) {
               const double lo = to_fit(q.key, q.key.lower), hi = to_fit(q.key, q.key.upper);
@@ -1003,7 +1016,8 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
       for (unsigned rep = 1; rep <= def.replicates; ++rep) {
         const unsigned seed = kMeasuredSeedBase + (t - 1) * def.replicates + rep;
         if (rep == 1) trial.seed = seed;
-        const auto label = rep == 1 ? fmt::format("trial_{}_{}", truth, t) : fmt::format("trial_{}_{}_r{}", truth, t, rep);
+        const auto label = rep == 1 ? fmt::format("trial_{}_{}{}", truth, t, at_fraction)
+                                    : fmt::format("trial_{}_{}{}_r{}", truth, t, at_fraction, rep);
         std::map<std::string, double> r;
         const auto at_limit = model.tests_at_strain_limit();
         try {

@@ -54,6 +54,7 @@
 //                        candidate: its points cannot share specimens (new grains at each)
 //   grain_heterogeneity  intra-grain bond strengths x Weibull factors of mean 1: their coefficient
 //                        of variation (0)
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -331,6 +332,11 @@ struct DemTrialsDef {
   unsigned trials = 5;                // per effect, plus as many with no effect
   unsigned replicates = 1;            // specimens per row of a trial file (a lab's replicates)
   unsigned model_seed_sets = 1;       // independent draws of the model's packings (model_seed_first)
+  // The files' truths: "none" and candidates of the catalogue (empty: none, then every candidate).
+  std::vector<std::string> hidden;
+  // Where a hidden value lies on the way from absent to the far bound, spread evenly over the
+  // trials from the first to the second (their middle for one trial).
+  std::array<double, 2> hidden_fraction{0.4, 0.9};
   fitting::DiagnoseDef diagnose{.max_rounds = 1};
 };
 
@@ -366,7 +372,7 @@ struct DemTrial {
 };
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told (its first
-// parameter, and those that move with it), on seeds the model does not use (trial t, replicate r
+// parameter, and those that move with it, at hidden_fraction of their ways), on seeds the model does not use (trial t, replicate r
 // of R: 1000 + (t - 1) R + r), each replicate its own row of the trial file, then the diagnosis on
 // them by the model on trial t's seed set (its designs built once per set; InputError before any
 // run when the sets would reach seed 1001). A replicate whose run

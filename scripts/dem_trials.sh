@@ -6,6 +6,7 @@
 # MODEL_SEED_SETS independent sets of them, trial t fitted by the model on set (t - 1) mod SETS
 # (with one set every trial shares one draw of the model's packings).
 #   scripts/dem_trials.sh [TRIALS] [SIZE_MM] [REPLICATES] [MODEL_SEEDS] [MODEL_SEED_SETS] [BASE] [SIGMA3_MPA] [EFFECTS]
+#                         [HIDDEN] [HIDDEN_FRACTION]
 #   (default 5, 5x12, 1, 2, 1, as-given, 0,3,10,20; ~15 min on 2 cores, about 3 min per extra 5 trials x replicate,
 #   the designs' 3-6 min per new model seed, ~1.5 min per set for its 8 scatter seeds; at 10x25
 #   about 8 times that)
@@ -20,6 +21,9 @@
 # calibrated or another size; ..._sigma3_0_3_10_20_35 for other levels of SIGMA3_MPA, 0 the UCS;
 # ..._EFFECTS for effects other than the default catalogue's, hidden and tried, e.g.
 # boundary_closure,boundary_friction,boundary_damage, with runs in runs/dem_trials..._EFFECTS/).
+# HIDDEN (e.g. boundary_friction, or none) runs the files of those truths only, and HIDDEN_FRACTION
+# (LO,HI or one value) puts their hidden values there on the way from absent to the far bound
+# (default 0.4,0.9): ..._hidden_HIDDEN_at_HIDDEN_FRACTION, on the same runs.
 # A rerun with more levels keeps every finished test and runs only the new levels' tests.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -31,6 +35,8 @@ seed_sets=${5:-1}
 base=${6:-as-given}
 sigma3=${7:-0,3,10,20}
 effects=${8:-}
+hidden=${9:-}
+hidden_fraction=${10:-}
 case "$base" in
   as-given) material=data/dem/marble_granulated.toml; free=smooth_joint.c_b_Pa=1e5:5e7; tag= ;;
   calibrated) material=reports/calibration/granulated_35deg/calibrated.toml; free=smooth_joint.c_b_Pa=2e6:4e7
@@ -46,6 +52,9 @@ out=reports/dem_diagnosis/trials$tag
 [ "$model_seeds" = 2 ] || out=${out}_${model_seeds}_seeds
 [ "$seed_sets" = 1 ] || out=${out}_${seed_sets}_seed_sets
 [ "$sigma3" = 0,3,10,20 ] || out=${out}_sigma3_${sigma3//,/_}
+hidden_args=()
+if [ -n "$hidden" ]; then hidden_args+=(--hidden "$hidden"); out=${out}_hidden_${hidden//,/_}; fi
+if [ -n "$hidden_fraction" ]; then hidden_args+=(--hidden-fraction "$hidden_fraction"); out=${out}_at_${hidden_fraction//,/_}; fi
 # Every confined level of SIGMA3_MPA is simulated (the model's default is at most 4).
 levels=$(tr ',' '\n' <<< "$sigma3" | awk '$1 + 0 != 0' | wc -l)
 mkdir -p "$out" "$runs"
@@ -54,6 +63,6 @@ build/gbmlab diagnose-trials --model dem-gbm --material "$material" \
   --set smooth_joint.phi_b_deg=35 --set particles.R_min_m=0.2e-3 --set 'grains.diameters_m=[0.8e-3,1.6e-3]' \
   --free "$free" --size-mm "$size" --seeds "$trials" --model-seeds "$model_seeds" \
   --sigma3-MPa "$sigma3" --max-confinements "$levels" --replicates "$replicates" --model-seed-sets "$seed_sets" \
-  "${effect_args[@]}" --out "$runs" --force 2> "$runs.log" > /dev/null
+  "${effect_args[@]}" "${hidden_args[@]}" --out "$runs" --force 2> "$runs.log" > /dev/null
 cp "$runs/confusion.md" "$runs/trials.csv" "$out/"
 echo "gbmlab dem trials: $base base, $trials per effect, $size mm, $replicates per row, $model_seeds model seeds x $seed_sets set(s), sigma3 $sigma3 MPa, $(( $(date +%s) - start )) s -> $out/"

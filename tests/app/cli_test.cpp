@@ -152,9 +152,9 @@ TEST_CASE("cli: diagnose-trials --hidden none counts false alarms over the files
   CHECK(v["refused_without_effect"].get<int>() == refused);
   CHECK(v["trials_without_effect"].get<int>() == 12 - refused);
   CHECK(v["false_alarms"].get<int>() == alarms);
-  const auto dem = gbmlab("diagnose-trials --model dem-gbm --hidden none");
-  CHECK(dem.code == 1);
-  CHECK(dem.out.find("--hidden: is for hb-gsi") != std::string::npos);
+  const auto fraction = gbmlab("diagnose-trials --hidden-fraction 0.9");
+  CHECK(fraction.code == 1);
+  CHECK(fraction.out.find("--hidden-fraction: is for dem-gbm") != std::string::npos);
   const auto replicates = gbmlab("diagnose-trials --replicates 3");
   CHECK(replicates.code == 1);
   CHECK(replicates.out.find("--replicates: is for dem-gbm") != std::string::npos);
@@ -202,6 +202,20 @@ TEST_CASE("cli: diagnose --model dem-gbm refuses what it cannot run before any D
   };
   for (const auto& [args, message] : cases) {
     const auto r = gbmlab(base + args);
+    INFO(args);
+    CHECK(r.code == 1);
+    CHECK(r.out.find(message) != std::string::npos);
+  }
+  // The trials' own refusals, before any run too.
+  const std::string trials = "diagnose-trials --model dem-gbm --material " GBMLAB_SOURCE_DIR "/data/dem/marble_granulated.toml --out " +
+                             dir.string() + " --effects boundary_friction,boundary_damage ";
+  const std::vector<std::pair<std::string, std::string>> trial_cases{
+      {"--hidden boundary_roughness", "--hidden: 'boundary_roughness' is neither none nor a candidate of this diagnosis"},
+      {"--hidden-fraction 0.9,0.4", "--hidden-fraction: wants 0 < first <= second <= 1"},
+      {"--hidden-fraction 0,0.5", "--hidden-fraction: wants 0 < first"},
+  };
+  for (const auto& [args, message] : trial_cases) {
+    const auto r = gbmlab(trials + args);
     INFO(args);
     CHECK(r.code == 1);
     CHECK(r.out.find(message) != std::string::npos);

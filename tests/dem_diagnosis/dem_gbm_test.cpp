@@ -261,8 +261,8 @@ TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran, lists those
   CHECK(md.find("- none from seed 1004: no peak before the strain limit") != std::string::npos);
 }
 
-TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name the hidden boundary damage and nothing where "
-          "there is none, and the diagnosis of the damage trial's data runs its final fit by the DEM, which is nearer the data there") {
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name the hidden boundary damage, the paper's 75 deg "
+          "boundary friction and nothing where there is none, and the diagnosis of the damage trial's data runs its final fit by the DEM, which is nearer the data there") {
   DemTrialsDef t;
   t.model = tiny("dem_gbm_trials", {"boundary_damage", "boundary_friction"});
   std::filesystem::remove_all(t.model.out);
@@ -530,6 +530,32 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(f.diagnosis.added == d.diagnosis.added);
   MESSAGE("forced refinement: ", f.diagnosis.added.size(), " added, largest miss ", f.final_check.row, " z = ", f.final_check.z,
           " (first pass ", first.z, ")");
+
+  // The paper's fix hidden: an apparent boundary friction of 75 deg, 8/9 of the way from the base's
+  // 35 deg to the bound of 80, on the same designs (kept: only the trial file's specimens run).
+  // Named, and recovered within its interval. These rows' power there is about 0.6 (the twin), so
+  // this is one trial that must name it, not a rate: scripts/dem_trials.sh measures the rate.
+  auto at75 = t;
+  at75.hidden = {"boundary_friction"};
+  at75.hidden_fraction = {8.0 / 9, 8.0 / 9};
+  const auto strong = run_dem_trials(at75);
+  REQUIRE(strong.size() == 1);  // that effect only, no file without one
+  const auto& friction = strong.front();
+  CHECK(friction.truth == "boundary_friction");
+  CHECK(friction.value == approx(75));
+  CHECK(friction.seed == 1001);
+  // Runs of their own: the first trial's file (at 0.65 of the way) is kept, not rerun over.
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "trial_boundary_friction_1_at0.889_r2" / "evaluations" / "e000" / "seed1002"));
+  CHECK(std::filesystem::exists(t.model.out / "runs" / "trial_boundary_friction_1" / "evaluations" / "e000" / "seed1001"));
+  CHECK(friction.named == "boundary_friction");
+  CHECK(friction.estimate > 60);
+  CHECK(friction.within_ci);
+  CHECK(friction.twin_named == "boundary_friction");
+  CHECK(friction.power > of("boundary_friction").power);  // a larger effect, more power
+  REQUIRE(friction.power_by_design.size() == 5);
+  CHECK(friction.power_by_design.back().second > friction.power);
+  MESSAGE("friction 75 deg: estimated ", friction.estimate, " +- ", friction.std_err, " (95 %: ", friction.ci_lower, " to ",
+          friction.ci_upper, "); twin power ", friction.power, ", with 8 seeds and 4 per row ", friction.power_by_design[3].second);
 }
 
 TEST_CASE("dem-gbm: boundary_closure's surrogates learn from the points of the effects nested in it, on tiny specimens") {
