@@ -1,8 +1,9 @@
 // The DEM-level diagnosis: the catalogue and its refusals before any run, the rows the DEM can
 // simulate, the effects' TOML mappings in closed form, and tiny hidden-effect trials on coarse
-// specimens: no effect must name none and boundary damage must be named; the friction trial is
-// reported, not required (at this size friction is named in 7 of 25 trial files,
-// reports/dem_diagnosis/README.md), and the diagnosis of the damage file with its crack pictures.
+// specimens: no effect must name none, boundary damage and the paper's 75 deg boundary friction
+// must be named (friction halfway to that is reported, not required: at this size friction is
+// named in 7 of 25 trial files, reports/dem_diagnosis/README.md), and the diagnosis of the damage
+// file with its crack pictures.
 #include <doctest/doctest.h>
 
 #include "tests/approx.hpp"
@@ -42,6 +43,13 @@ const DemEffect& find(const std::vector<DemEffect>& c, const std::string& name) 
 
 // Coarse particles and small grains: a tiny specimen with enough grains, seconds per test.
 const std::vector<std::string> kCoarse{"smooth_joint.phi_b_deg=35", "particles.R_min_m=0.2e-3", "grains.diameters_m=[0.8e-3, 1.6e-3]"};
+
+// The value a run's material label gives a key (its last assignment: later overrides win).
+double assigned(const std::string& material, const std::string& key) {
+  const auto at = material.rfind(key + "=");
+  if (at == std::string::npos) throw std::runtime_error("no " + key + " in " + material);
+  return std::stod(material.substr(at + key.size() + 1));
+}
 
 DemModelDef tiny(const std::string& out, const std::vector<std::string>& effects) {
   DemModelDef d;
@@ -556,6 +564,73 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
   CHECK(friction.power_by_design.back().second > friction.power);
   MESSAGE("friction 75 deg: estimated ", friction.estimate, " +- ", friction.std_err, " (95 %: ", friction.ci_lower, " to ",
           friction.ci_upper, "); twin power ", friction.power, ", with 8 seeds and 4 per row ", friction.power_by_design[3].second);
+}
+
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row: rough grain boundaries hidden (i = 40 deg, asperities "
+          "unsheared) are named boundary_roughness over boundary_friction, i within its interval") {
+  DemTrialsDef t;
+  t.model = tiny("dem_gbm_roughness", {"boundary_roughness", "boundary_friction", "boundary_damage"});  // a folder of its own
+  std::filesystem::remove_all(t.model.out);
+  t.sigma3_MPa = {0, 3, 10, 20};  // 6 rows: c_b, i and sigma_T need 5
+  t.trials = 1;
+  t.replicates = 2;
+  t.hidden = {"boundary_roughness"};
+  t.hidden_fraction = {8.0 / 9, 8.0 / 9};
+  const auto trials = run_dem_trials(t);
+  REQUIRE(trials.size() == 1);
+  const auto& rough = trials.front();
+  CHECK(rough.truth == "boundary_roughness");
+  CHECK(rough.value == approx(40));  // 8/9 of the way to i = 45 deg; sigma_T stays at its absent 1 GPa
+  // The trial file's specimens slid on the engine's rough-joint law at that asperity angle.
+  const auto summary = dem::load_lab_summary(t.model.out / "runs" / "trial_boundary_roughness_1_at0.889" / "evaluations" / "e000" /
+                                             "seed1001" / "biaxial_10MPa" / "summary.json");
+  CHECK(assigned(summary.at("material").get<std::string>(), "smooth_joint.roughness.i_deg") == approx(40));
+  // Patton's sliding branch is an apparent friction phi_b + i, and friction is the one-parameter
+  // rival: the rows must prefer the rough law.
+  CHECK(rough.named == "boundary_roughness");
+  CHECK(rough.estimate > 20);
+  CHECK(rough.within_ci);
+  // The base's refit absorbs most of the effect (its cohesion lifts every row), so the twin's
+  // power is low here: this file names it, a rate it is not (reports/dem_diagnosis/README.md).
+  CHECK(rough.lambda < rough.lambda_unfitted);
+  MESSAGE("roughness i = 40 deg: estimated ", rough.estimate, " +- ", rough.std_err, " (95 %: ", rough.ci_lower, " to ", rough.ci_upper,
+          "); twin lambda ", rough.lambda, " (", rough.lambda_unfitted, " before the base refits), power ", rough.power, ", named ",
+          rough.twin_named);
+}
+
+TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row: boundaries the heating opened and confinement closes "
+          "(80 % open) are named boundary_closure over boundary_damage and boundary_friction, its open share within its interval") {
+  // The calibrated base (c_b 10.6 MPa): on the as-given one's weak boundaries closure adds too
+  // little beyond damage to pay for its two more parameters (reports/dem_diagnosis/README.md).
+  DemTrialsDef t;
+  t.model = tiny("dem_gbm_closure", {"boundary_damage", "boundary_friction", "boundary_closure"});  // a folder of its own
+  std::filesystem::remove_all(t.model.out);
+  t.model.material = GBMLAB_SOURCE_DIR "/reports/calibration/granulated_35deg/calibrated.toml";
+  t.model.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=2e6:4e7", t.model.material, t.model.overrides)};
+  t.sigma3_MPa = {0, 1, 3, 7, 15, 35};  // 7 rows: c_b and closure's 3 need 6
+  t.trials = 1;
+  t.replicates = 2;
+  t.hidden = {"boundary_closure"};
+  t.hidden_fraction = {8.0 / 9, 8.0 / 9};
+  const auto trials = run_dem_trials(t);
+  REQUIRE(trials.size() == 1);
+  const auto& closure = trials.front();
+  CHECK(closure.truth == "boundary_closure");
+  CHECK(closure.value == approx(0.8));  // 8/9 of the way to 0.9 open, with its aperture and friction
+  const auto summary = dem::load_lab_summary(t.model.out / "runs" / "trial_boundary_closure_1_at0.889" / "evaluations" / "e000" /
+                                             "seed1001" / "biaxial_15MPa" / "summary.json");
+  const auto material = summary.at("material").get<std::string>();
+  CHECK(assigned(material, "smooth_joint.damage_fraction") == approx(0.8));
+  CHECK(assigned(material, "smooth_joint.aperture_m") == approx(2e-6 * 8 / 9));
+  CHECK(assigned(material, "smooth_joint.phi_b_deg") == approx(75));
+  CHECK(closure.named == "boundary_closure");
+  CHECK(closure.within_ci);
+  // So open a share, the rows have the power, and the noise-free twin names closure too (at 0.59
+  // open its twin names damage, which mimics it there).
+  CHECK(closure.power > 0.8);
+  CHECK(closure.twin_named == "boundary_closure");
+  MESSAGE("closure 0.8 open: estimated ", closure.estimate, " +- ", closure.std_err, " (95 %: ", closure.ci_lower, " to ", closure.ci_upper,
+          "); twin lambda ", closure.lambda, ", power ", closure.power);
 }
 
 TEST_CASE("dem-gbm: boundary_closure's surrogates learn from the points of the effects nested in it, on tiny specimens") {
