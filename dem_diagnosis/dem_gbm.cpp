@@ -1092,6 +1092,9 @@ std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def) {
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects) {
   std::vector<std::string> cols{"none"};
   cols.insert(cols.end(), effects.begin(), effects.end());
+  // A rival that named a file gets its column too, hidden or not (diagnose-trials --hidden).
+  for (const auto& t : trials)
+    if (t.named != "failed" && std::find(cols.begin(), cols.end(), t.named) == cols.end()) cols.push_back(t.named);
   std::string md = fmt::format(
       "| hidden \\ named | {} | named right | parameter in its 95 % profile interval | expected from the test's power | twin names it |\n|---|",
       fmt::join(cols, " | "));

@@ -379,7 +379,8 @@ struct DemTrial {
 // fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
 // specimen that gave no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
-// Rows: the hidden effect; columns: the first effect named, named right, the parameter in its 95 %
+// Rows: the hidden effect; columns: the first effect named (effects, then any other that named a
+// file), named right, the parameter in its 95 %
 // interval, and beside them what the rows could show: the sum of the twins' test powers (the
 // count a workflow that names every significant effect right would reach on average) and how
 // many twins named the hidden effect (a rival that mimics it wins on the twin too). Then the

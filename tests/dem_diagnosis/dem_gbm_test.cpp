@@ -267,6 +267,11 @@ TEST_CASE("dem-gbm: the confusion matrix counts the trials that ran, lists those
   CHECK(md.find("| boundary_damage | 1 | 1 | 1/2 (1–99 %) | 1/2 | 1.4/2 | 1/2 |") != std::string::npos);
   CHECK(md.find("1 trial(s) not counted") != std::string::npos);
   CHECK(md.find("- none from seed 1004: no peak before the strain limit") != std::string::npos);
+  // A rival that was not hidden (diagnose-trials --hidden) but named a file has its column.
+  trials[3].named = "boundary_closure";
+  const auto rival = dem_confusion_markdown(trials, {"boundary_damage"});
+  CHECK(rival.find("| hidden \\ named | none | boundary_damage | boundary_closure | named right |") != std::string::npos);
+  CHECK(rival.find("| boundary_damage | 0 | 1 | 1 | 1/2 (1–99 %) |") != std::string::npos);
 }
 
 TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name the hidden boundary damage, the paper's 75 deg "
@@ -625,8 +630,10 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row: boundar
   CHECK(assigned(material, "smooth_joint.phi_b_deg") == approx(75));
   CHECK(closure.named == "boundary_closure");
   CHECK(closure.within_ci);
-  // So open a share, the rows have the power, and the noise-free twin names closure too (at 0.59
-  // open its twin names damage, which mimics it there).
+  // So open a share is far from the null (the twin's power), and the noise-free twin names closure
+  // too (at 0.59 open it names damage). Damage still mimics it: this is one file that must name it,
+  // not a rate (on 11 rows, one specimen each, 5 seed sets, closure at this value is named in 3 of
+  // 5 files and damage in the other 2; reports/dem_diagnosis/README.md).
   CHECK(closure.power > 0.8);
   CHECK(closure.twin_named == "boundary_closure");
   MESSAGE("closure 0.8 open: estimated ", closure.estimate, " +- ", closure.std_err, " (95 %: ", closure.ci_lower, " to ", closure.ci_upper,
