@@ -372,19 +372,20 @@ struct DemTrial {
 };
 
 // "Measured" data by the DEM with one effect on at a value the workflow is not told (its first
-// parameter, and those that move with it, at hidden_fraction of their ways), on seeds the model does not use (trial t, replicate r
-// of R: 1000 + (t - 1) R + r), each replicate its own row of the trial file, then the diagnosis on
-// them by the model on trial t's seed set (its designs built once per set; InputError before any
-// run when the sets would reach seed 1001). A replicate whose run
-// fails (no peak before the strain limit, say) is left out of its file, as a lab leaves out a
-// specimen that gave no strength; a trial with none left is "failed", reported and not counted.
+// parameter, and those that move with it, at hidden_fraction of their ways), on seeds the model
+// does not use (trial t, replicate r of R: 1000 + (t - 1) R + r), each replicate its own row of
+// the trial file, then the diagnosis on them by the model on trial t's seed set (its designs built
+// once per set). InputError before any run when the sets would reach seed 1001, a hidden truth is
+// not none or a candidate, or a fraction is outside (0, 1]. A replicate whose run fails (no peak
+// before the strain limit, say) is left out of its file, as a lab leaves out a specimen that gave
+// no strength; a trial with none left is "failed", reported and not counted.
 std::vector<DemTrial> run_dem_trials(const DemTrialsDef& def);
 // Rows: the hidden effect; columns: the first effect named (effects, then any other that named a
-// file), named right, the parameter in its 95 %
-// interval, and beside them what the rows could show: the sum of the twins' test powers (the
-// count a workflow that names every significant effect right would reach on average) and how
-// many twins named the hidden effect (a rival that mimics it wins on the twin too). Then the
-// expected count at every power design: what more seeds and specimens per row would buy.
+// file), named right, the parameter in its 95 % interval, and beside them what the rows could
+// show: the sum of the twins' test powers (the count a workflow that names every significant
+// effect right would reach on average) and how many twins named the hidden effect (a rival that
+// mimics it wins on the twin too). Then the expected count at every power design: what more seeds
+// and specimens per row would buy.
 std::string dem_confusion_markdown(const std::vector<DemTrial>& trials, const std::vector<std::string>& effects);
 
 }  // namespace gbmlab::dem_diagnosis

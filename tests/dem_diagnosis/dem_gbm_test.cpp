@@ -1,9 +1,10 @@
 // The DEM-level diagnosis: the catalogue and its refusals before any run, the rows the DEM can
 // simulate, the effects' TOML mappings in closed form, and tiny hidden-effect trials on coarse
-// specimens: no effect must name none, boundary damage and the paper's 75 deg boundary friction
-// must be named (friction halfway to that is reported, not required: at this size friction is
-// named in 7 of 25 trial files, reports/dem_diagnosis/README.md), and the diagnosis of the damage
-// file with its crack pictures.
+// specimens: no effect must name none; boundary damage, the paper's 75 deg boundary friction,
+// rough boundaries and boundaries opened and closed again must each be named on one file (friction
+// halfway to 75 deg is reported, not required: at this size friction is named in 7 of 25 trial
+// files, reports/dem_diagnosis/README.md); and the diagnosis of the damage file with its crack
+// pictures.
 #include <doctest/doctest.h>
 
 #include "tests/approx.hpp"
