@@ -63,6 +63,22 @@ DemModelDef tiny(const std::string& out, const std::vector<std::string>& effects
   d.out = std::filesystem::temp_directory_path() / "gbmlab_tests" / out;
   return d;
 }
+// One trial file of one hidden effect, two specimens per row, its value 8/9 of the way to the far
+// bound, in the model's folder made afresh.
+DemTrial one_strong_trial(const DemModelDef& model, const std::vector<double>& sigma3_MPa, const std::string& effect) {
+  DemTrialsDef t;
+  t.model = model;
+  std::filesystem::remove_all(t.model.out);
+  t.sigma3_MPa = sigma3_MPa;
+  t.trials = 1;
+  t.replicates = 2;
+  t.hidden = {effect};
+  t.hidden_fraction = {8.0 / 9, 8.0 / 9};
+  const auto trials = run_dem_trials(t);
+  REQUIRE(trials.size() == 1);  // that effect only, no file without one
+  CHECK(trials.front().truth == effect);
+  return trials.front();
+}
 }  // namespace
 
 TEST_CASE("dem-gbm: an unknown effect, an effect the material cannot take, too small a budget, one seed or too few packings are "
@@ -574,21 +590,11 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row, name th
 
 TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row: rough grain boundaries hidden (i = 40 deg, asperities "
           "unsheared) are named boundary_roughness over boundary_friction, i within its interval") {
-  DemTrialsDef t;
-  t.model = tiny("dem_gbm_roughness", {"boundary_roughness", "boundary_friction", "boundary_damage"});  // a folder of its own
-  std::filesystem::remove_all(t.model.out);
-  t.sigma3_MPa = {0, 3, 10, 20};  // 6 rows: c_b, i and sigma_T need 5
-  t.trials = 1;
-  t.replicates = 2;
-  t.hidden = {"boundary_roughness"};
-  t.hidden_fraction = {8.0 / 9, 8.0 / 9};
-  const auto trials = run_dem_trials(t);
-  REQUIRE(trials.size() == 1);
-  const auto& rough = trials.front();
-  CHECK(rough.truth == "boundary_roughness");
+  const auto model = tiny("dem_gbm_roughness", {"boundary_roughness", "boundary_friction", "boundary_damage"});  // a folder of its own
+  const auto rough = one_strong_trial(model, {0, 3, 10, 20}, "boundary_roughness");  // 6 rows: c_b, i and sigma_T need 5
   CHECK(rough.value == approx(40));  // 8/9 of the way to i = 45 deg; sigma_T stays at its absent 1 GPa
   // The trial file's specimens slid on the engine's rough-joint law at that asperity angle.
-  const auto summary = dem::load_lab_summary(t.model.out / "runs" / "trial_boundary_roughness_1_at0.889" / "evaluations" / "e000" /
+  const auto summary = dem::load_lab_summary(model.out / "runs" / "trial_boundary_roughness_1_at0.889" / "evaluations" / "e000" /
                                              "seed1001" / "biaxial_10MPa" / "summary.json");
   CHECK(assigned(summary.at("material").get<std::string>(), "smooth_joint.roughness.i_deg") == approx(40));
   // Patton's sliding branch is an apparent friction phi_b + i, and friction is the one-parameter
@@ -608,22 +614,12 @@ TEST_CASE("dem-gbm: hidden-effect trials on tiny specimens, two per row: boundar
           "(80 % open) are named boundary_closure over boundary_damage and boundary_friction, its open share within its interval") {
   // The calibrated base (c_b 10.6 MPa): on the as-given one's weak boundaries closure adds too
   // little beyond damage to pay for its two more parameters (reports/dem_diagnosis/README.md).
-  DemTrialsDef t;
-  t.model = tiny("dem_gbm_closure", {"boundary_damage", "boundary_friction", "boundary_closure"});  // a folder of its own
-  std::filesystem::remove_all(t.model.out);
-  t.model.material = GBMLAB_SOURCE_DIR "/reports/calibration/granulated_35deg/calibrated.toml";
-  t.model.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=2e6:4e7", t.model.material, t.model.overrides)};
-  t.sigma3_MPa = {0, 1, 3, 7, 15, 35};  // 7 rows: c_b and closure's 3 need 6
-  t.trials = 1;
-  t.replicates = 2;
-  t.hidden = {"boundary_closure"};
-  t.hidden_fraction = {8.0 / 9, 8.0 / 9};
-  const auto trials = run_dem_trials(t);
-  REQUIRE(trials.size() == 1);
-  const auto& closure = trials.front();
-  CHECK(closure.truth == "boundary_closure");
+  auto model = tiny("dem_gbm_closure", {"boundary_damage", "boundary_friction", "boundary_closure"});  // a folder of its own
+  model.material = GBMLAB_SOURCE_DIR "/reports/calibration/granulated_35deg/calibrated.toml";
+  model.free = {calibration::parse_free_key("smooth_joint.c_b_Pa=2e6:4e7", model.material, model.overrides)};
+  const auto closure = one_strong_trial(model, {0, 1, 3, 7, 15, 35}, "boundary_closure");  // 7 rows: c_b and closure's 3 need 6
   CHECK(closure.value == approx(0.8));  // 8/9 of the way to 0.9 open, with its aperture and friction
-  const auto summary = dem::load_lab_summary(t.model.out / "runs" / "trial_boundary_closure_1_at0.889" / "evaluations" / "e000" /
+  const auto summary = dem::load_lab_summary(model.out / "runs" / "trial_boundary_closure_1_at0.889" / "evaluations" / "e000" /
                                              "seed1001" / "biaxial_15MPa" / "summary.json");
   const auto material = summary.at("material").get<std::string>();
   CHECK(assigned(material, "smooth_joint.damage_fraction") == approx(0.8));
