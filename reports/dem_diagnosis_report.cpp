@@ -93,9 +93,9 @@ std::string power_markdown(const DemDiagnosis& r) {
     }
     out += "\n" + rule + "\n";
     for (std::size_t k = 0; k < as_run.curves.size(); ++k) {
-      out += "| " + as_run.curves[k].effect + " |";
-      for (const auto& d : r.power) out += " " + value_at(d.curves[k], 0.8) + " |";
-      out += "\n";
+      std::vector<std::string> cells;
+      for (const auto& d : r.power) cells.push_back(value_at(d.curves[k], 0.8));
+      out += fmt::format("| {} | {} |\n", as_run.curves[k].effect, fmt::join(cells, " | "));
     }
   }
   return out + "\n";
