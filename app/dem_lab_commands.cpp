@@ -98,6 +98,7 @@ struct LoadingOptions {
   std::optional<double> cracking_factor;  // none: no cap after the first crack
   std::optional<double> stop_fraction;
   double stop_strain_share = 0.2;
+  double dt_safety = LabDef{}.dt_safety;
   std::string confinement = "walls";  // biaxial: walls | membrane
   std::int64_t checkpoint_steps = 0;  // also a checkpoint every this many steps (0: once a minute only)
 };
@@ -133,6 +134,9 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.stop_fraction = o.stop_fraction;
   require_range(o.stop_strain_share, 0, 10, "--stop-strain-share");
   d.stop_strain_share = o.stop_strain_share;
+  if (!(o.dt_safety > 0 && o.dt_safety <= kMaxSafetyFactor))
+    throw_input_error("", 0, "--dt-safety", "must lie in (0, {:.4g}], got {}", kMaxSafetyFactor, o.dt_safety);
+  d.dt_safety = o.dt_safety;
   d.confinement = confinement_of(o.confinement);
   return d;
 }
@@ -152,6 +156,8 @@ std::string fingerprint(const Specimen& s, const MaterialDef& m, const LabDef& d
                      d.loading == Loading::adaptive ? "adaptive" : "fixed", d.platen_velocity, d.fast_factor, d.cracking_factor.value_or(d.fast_factor),
                      d.unbalanced_target,
                      d.strain_limit, d.stop_fraction ? *d.stop_fraction : -1.0, d.stop_strain_share, d.record_every) +
+         // only when set: checkpoints written before it was settable still continue
+         (d.dt_safety != LabDef{}.dt_safety ? fmt::format("; timestep x{}", d.dt_safety) : "") +
          (d.test == LabTest::biaxial && d.confinement == Confinement::membrane ? fmt::format("; membrane strips x{}", d.membrane_strip) : "");
 }
 
@@ -287,6 +293,8 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
     refuse("confinement", c, o.confinement);
   if (const double share = summary_stop_strain_share(kept); share != o.stop_strain_share)
     refuse("stop_strain_share", fmt::format("{}", share), fmt::format("{}", o.stop_strain_share));
+  if (const double f = summary_dt_safety(kept); f != o.dt_safety)
+    refuse("dt_safety", fmt::format("{}", f), fmt::format("{}", o.dt_safety));
   if (o.loading == "adaptive") {
     if (kept.value("fast_factor", 0.0) != o.fast_factor)
       refuse("fast_factor", fmt::format("{}", kept.value("fast_factor", 0.0)), fmt::format("{}", o.fast_factor));
@@ -456,6 +464,10 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--stop-fraction", o.stop_fraction, "post-peak stop (default 0.5 tension, 0.8 UCS, 0.9 biaxial)");
   c->add_option("--stop-strain-share", o.stop_strain_share,
                 "post-peak stop only once the axial strain is past the peak's by this share of it (a slip drop that recovers is not failure)")
+      ->capture_default_str();
+  c->add_option("--dt-safety", o.dt_safety,
+                "the timestep as this x the critical estimate, at most sqrt 2 (1.2: a full-size UCS test in 1.5x fewer "
+                "steps, a confined one 1.1-1.2x, the peaks ~2 % high: bench/RESULTS.md)")
       ->capture_default_str();
   add_confinement_option(c, o.confinement);
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,

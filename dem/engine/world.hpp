@@ -38,11 +38,14 @@ struct WallContactStore {
   std::size_t size() const { return particle.size(); }
 };
 
+// The largest timestep safety factor a run accepts (sqrt 2, see validate in step.cpp).
+inline constexpr double kMaxSafetyFactor = 1.4142135623730951;
+
 struct WorldDef {
   double thickness = 1.0;        // disk thickness t [m]
   double damping = 0.7;          // Cundall local damping alpha [-], 0 .. <1
   std::optional<double> dt;      // timestep [s]; automatic (safety_factor x critical) when empty
-  double safety_factor = 0.8;    // [-] of the critical timestep estimate
+  double safety_factor = 0.8;    // [-] of the critical timestep estimate, at most kMaxSafetyFactor
   double skin = 0;               // Verlet skin [m]; 0: 0.25 x the smallest radius
   StiffnessConvention stiffness_convention = StiffnessConvention::pfc4;
   LinearDef new_contacts;        // for contacts that form during the run

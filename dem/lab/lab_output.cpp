@@ -86,6 +86,7 @@ nlohmann::json lab_summary(const LabResult& r, const Specimen& s, const std::str
           {"interrupted", r.interrupted},
           {"steps", r.steps},
           {"dt_s", r.dt},
+          {"dt_safety", r.def.dt_safety},
           {"wall_time_s", r.wall_seconds},
           {"specimen_width_m", s.def.width},
           {"specimen_height_m", s.def.height},
@@ -104,6 +105,8 @@ std::string summary_confinement(const nlohmann::json& summary) {
   const auto c = summary.find("confinement");
   return c != summary.end() && c->is_string() ? c->get<std::string>() : confinement_name(Confinement::walls);  // before the membrane
 }
+
+double summary_dt_safety(const nlohmann::json& summary) { return summary.value("dt_safety", LabDef{}.dt_safety); }
 
 double summary_cracking_factor(const nlohmann::json& summary) {
   const auto f = summary.find("cracking_factor");

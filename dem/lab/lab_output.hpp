@@ -24,6 +24,8 @@ nlohmann::json load_lab_summary(const std::filesystem::path& file);
 double summary_stop_strain_share(const nlohmann::json& summary);
 // "walls" or "membrane" (a summary from before the membrane, or of a UCS or tension test: "walls").
 std::string summary_confinement(const nlohmann::json& summary);
+// The timestep safety factor of a test's summary; one written before it was settable had the default.
+double summary_dt_safety(const nlohmann::json& summary);
 // The cracking cap of an adaptive test's summary (x its platen velocity); one written before the
 // cap loaded at up to its fast_factor throughout.
 double summary_cracking_factor(const nlohmann::json& summary);

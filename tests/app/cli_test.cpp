@@ -263,6 +263,8 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
       {suite + " --force --confinement membrane", "kept run used walls, this suite membrane"},  // another lateral boundary
       {suite + " --force --cracking-factor 4", "cracking_factor"},  // a cracking cap (the kept ones had none)
       {suite + " --force --cracking-factor 9", "--cracking-factor"},
+      {suite + " --force --dt-safety 1.2", "kept run used 0.8, this suite 1.2"},  // another timestep
+      {suite + " --force --dt-safety 1.5", "--dt-safety: must lie in (0, 1.414]"},
   };
   for (const auto& [args, message] : refused) {
     const auto rerun = gbmlab(args);

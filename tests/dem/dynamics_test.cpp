@@ -67,8 +67,9 @@ TEST_CASE("damping: local damping shrinks each half cycle by sqrt((1-a)/(1+a)), 
 namespace {
 
 // Worst relative departure from the initial energy over 1e5 steps of an undamped, prestressed,
-// bonded lattice set vibrating, at dt = fraction x critical.
-double worst_energy_error(double fraction, double* exchanged = nullptr) {
+// bonded lattice set vibrating, at dt = fraction x critical: fixed at the start, or automatic
+// (WorldDef::safety_factor, recomputed at every rebuild).
+double worst_energy_error(double fraction, double* exchanged = nullptr, bool automatic = false) {
   // Pre-overlapped linear parts (absolute mode, softer than the bonds) stay closed all along: a
   // contact that opens drops its stored shear energy, which is physics, not integration error.
   LinearDef lin;
@@ -84,9 +85,14 @@ double worst_energy_error(double fraction, double* exchanged = nullptr) {
     const double x = w.particles.x[q] - 5e-3, y = w.particles.y[q] - 4.3e-3;
     set_velocity(w, q, 0.02 * x / 5e-3 + 0.01 * y / 4.3e-3, -0.015 * y / 4.3e-3, 3.0 * std::sin(q));
   }
-  prepare(w);
-  w.def.dt = fraction * w.dt_critical;
-  w.dt = *w.def.dt;
+  if (automatic) {
+    w.def.safety_factor = fraction;
+    prepare(w);
+  } else {
+    prepare(w);
+    w.def.dt = fraction * w.dt_critical;
+    w.dt = *w.def.dt;
+  }
   // Energy at whole steps: strain energy at x_n, kinetic energy from the mean of the half-step
   // velocities either side (leapfrog's own second-order estimate).
   auto total_over_step = [&] {
@@ -185,4 +191,18 @@ TEST_CASE("density scaling: any timestep is stable, and the static equilibrium i
   const double real = strain_under_load(false, 40000), scaled = strain_under_load(true, 4000);
   CHECK(real < 0);
   CHECK(scaled == approx(real).epsilon(1e-3));
+}
+
+TEST_CASE("timestep: the automatic step up to sqrt 2 of the estimate keeps the energy error bounded, as dt squared; beyond it is refused") {
+  // sqrt 2 times the estimate sqrt(m / k_tran) is a lower bound of the stable step (Gershgorin),
+  // so there the leapfrog's bounded oscillation still scales as dt^2 from PFC's 0.8.
+  const double pfc = worst_energy_error(0.8, nullptr, true), edge = worst_energy_error(kMaxSafetyFactor, nullptr, true);
+  CHECK(edge / pfc == approx(kMaxSafetyFactor * kMaxSafetyFactor / (0.8 * 0.8)).epsilon(0.25));
+  CHECK(edge < 0.15);
+  auto w = two_disks(1e-3, 1e-3);
+  LinearDef lin;
+  lin.E_c = 60e9;
+  w.def.new_contacts = lin;
+  w.def.safety_factor = 1.5;
+  CHECK_THROWS_WITH_AS(prepare(w), doctest::Contains("safety_factor: must lie in (0, 1.414], got 1.5"), gbmlab::InputError);
 }

@@ -447,6 +447,30 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   CHECK(fastest(capped, true) > 0);
 }
 
+TEST_CASE("lab: a timestep at 1.2 x the critical estimate takes a third fewer steps, E within 1 %, the peak within 3 %") {
+  auto run = [](double dt_safety) {
+    auto w = build_world(specimen_4x10(intact(), 7), intact());
+    LabDef L;
+    L.test = LabTest::ucs;
+    L.dt_safety = dt_safety;
+    return run_lab_test(w, L);
+  };
+  const auto pfc = run(0.8), faster = run(1.2);
+  REQUIRE(pfc.peak_confirmed);
+  REQUIRE(faster.peak_confirmed);
+  // The same critical estimate at set-up; rebuilds move it a little as contacts come and go.
+  CHECK(faster.dt / pfc.dt == approx(1.5).epsilon(0.02));
+  CHECK(static_cast<double>(faster.steps) < 0.8 * static_cast<double>(pfc.steps));
+  CHECK(faster.E == approx(pfc.E).epsilon(0.01));
+  // At full size the peaks come out ~2 % high, and any change of the path moves one peak by as
+  // much (bench/RESULTS.md, "The timestep's safety factor" and "The cracking cap").
+  CHECK(faster.peak_stress == approx(pfc.peak_stress).epsilon(0.03));
+  auto w = build_world(specimen_4x10(intact(), 7), intact());
+  LabDef bad;
+  bad.dt_safety = 1.5;
+  CHECK_THROWS_WITH_AS(run_lab_test(w, bad), doctest::Contains("dt_safety: must lie in (0, 1.414]"), gbmlab::InputError);
+}
+
 TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a real one") {
   // A biaxial test at the slow reference rate once stopped after 3,413 steps on the start-up
   // fluctuation of the deviator (0.1 MPa) and reported it as the strength.
