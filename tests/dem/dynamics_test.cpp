@@ -193,7 +193,7 @@ TEST_CASE("density scaling: any timestep is stable, and the static equilibrium i
   CHECK(scaled == approx(real).epsilon(1e-3));
 }
 
-TEST_CASE("timestep: the automatic step up to sqrt 2 of the estimate keeps the energy error bounded, as dt squared; beyond it is refused") {
+TEST_CASE("timestep: the automatic step up to sqrt 2 of the estimate keeps the energy error bounded, as dt squared, and beyond it is refused") {
   // sqrt 2 times the estimate sqrt(m / k_tran) is a lower bound of the stable step (Gershgorin),
   // so there the leapfrog's bounded oscillation still scales as dt^2 from PFC's 0.8.
   const double pfc = worst_energy_error(0.8, nullptr, true), edge = worst_energy_error(kMaxSafetyFactor, nullptr, true);
