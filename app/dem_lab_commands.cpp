@@ -466,8 +466,8 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
                 "post-peak stop only once the axial strain is past the peak's by this share of it (a slip drop that recovers is not failure)")
       ->capture_default_str();
   c->add_option("--dt-safety", o.dt_safety,
-                "the timestep as this x the critical estimate, at most sqrt 2 (1.2: a full-size UCS test in 1.5x fewer "
-                "steps, a confined one 1.1-1.2x, the peaks ~2 % high: bench/RESULTS.md)")
+                "the timestep as this x the critical estimate, at most sqrt 2 (1.2: a full-size UCS test in 1.5-1.8x "
+                "fewer steps, a confined one 1.1-1.2x, the peaks 1.5 % high: bench/RESULTS.md)")
       ->capture_default_str();
   add_confinement_option(c, o.confinement);
   c->add_option("--checkpoint-every-steps", o.checkpoint_steps,

@@ -95,10 +95,10 @@ struct LabDef {
   double crack_initiation_share = 0.01;  // crack initiation: cracks first reach this share of those at the peak [-]
   double damping = 0.7;               // local damping [-]
   // The timestep: this x the critical estimate (spec 1.6), at most sqrt 2 (dem::kMaxSafetyFactor).
-  // 0.8 is PFC's; its full-size marble peaks are within 0.5 % (mean of 5) of those at 0.4. At 1.2
-  // a UCS test takes 1.5x fewer steps and a confined one 1.1-1.2x (the adaptive speed changes per
-  // record, 200 steps whatever dt), but the peaks come out ~2 % high (5 of 5 above those at 0.4;
-  // bench/RESULTS.md): for screening runs, not for the reported numbers.
+  // 0.8 is PFC's; its full-size marble peaks are within 0.1 % (mean of 9) of those at 0.4. At 1.2
+  // a UCS test takes 1.5-1.8x fewer steps and a confined one 1.1-1.2x (the adaptive speed changes
+  // per record, 200 steps whatever dt), but the peaks come out 1.5 % high (9 of 9 above those at
+  // 0.4; bench/RESULTS.md): for screening runs, not for the reported numbers.
   double dt_safety = 0.8;             // [-]
   double progress_seconds = 2;        // between progress reports [s]
 };

@@ -462,7 +462,7 @@ TEST_CASE("lab: a timestep at 1.2 x the critical estimate takes a third fewer st
   CHECK(faster.dt / pfc.dt == approx(1.5).epsilon(0.02));
   CHECK(static_cast<double>(faster.steps) < 0.8 * static_cast<double>(pfc.steps));
   CHECK(faster.E == approx(pfc.E).epsilon(0.01));
-  // At full size the peaks come out ~2 % high, and any change of the path moves one peak by as
+  // At full size the peaks come out 1.5 % high, and any change of the path moves one peak by as
   // much (bench/RESULTS.md, "The timestep's safety factor" and "The cracking cap").
   CHECK(faster.peak_stress == approx(pfc.peak_stress).epsilon(0.03));
   auto w = build_world(specimen_4x10(intact(), 7), intact());
