@@ -447,7 +447,7 @@ TEST_CASE("lab: adaptive loading gives the slow fixed-rate peak within 1 % and E
   CHECK(fastest(capped, true) > 0);
 }
 
-TEST_CASE("lab: a timestep at 1.2 x the critical estimate takes a third fewer steps, E within 1 %, the peak within 3 %") {
+TEST_CASE("lab: a timestep at 1.2 x the critical estimate takes at least a fifth fewer steps, E within 1 %, the peak within 3 %") {
   auto run = [](double dt_safety) {
     auto w = build_world(specimen_4x10(intact(), 7), intact());
     LabDef L;
