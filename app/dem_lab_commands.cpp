@@ -134,8 +134,7 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.stop_fraction = o.stop_fraction;
   require_range(o.stop_strain_share, 0, 10, "--stop-strain-share");
   d.stop_strain_share = o.stop_strain_share;
-  if (!(o.dt_safety > 0 && o.dt_safety <= kMaxSafetyFactor))
-    throw_input_error("", 0, "--dt-safety", "must lie in (0, {:.4g}], got {}", kMaxSafetyFactor, o.dt_safety);
+  require_safety_factor(o.dt_safety, "--dt-safety");
   d.dt_safety = o.dt_safety;
   d.confinement = confinement_of(o.confinement);
   return d;

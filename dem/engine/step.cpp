@@ -28,11 +28,7 @@ void validate(const WorldDef& d) {
   require_finite(d.damping, "damping");
   if (d.damping < 0 || d.damping >= 1) throw_input_error("", 0, "damping", "must lie in [0, 1), got {}", d.damping);
   if (d.dt) require_positive(*d.dt, "dt_s");
-  // Up to sqrt 2: for the translations sqrt 2 times the per-particle estimate sqrt(m / k_tran) is
-  // a lower bound of the stable central-difference step 2 / omega_max (Gershgorin: omega_max^2 <=
-  // max 2 k_tran / m).
-  if (!(d.safety_factor > 0 && d.safety_factor <= kMaxSafetyFactor))
-    throw_input_error("", 0, "safety_factor", "must lie in (0, {:.4g}], got {}", kMaxSafetyFactor, d.safety_factor);
+  require_safety_factor(d.safety_factor, "safety_factor");
   require_finite(d.skin, "skin_m");
   if (d.skin < 0) throw_input_error("", 0, "skin_m", "must not be negative, got {}", d.skin);
   if (d.watchdog_every < 1) throw_input_error("", 0, "watchdog_every", "must be at least 1");

@@ -15,6 +15,11 @@ void check_particle(const World& w, std::uint32_t p, const char* what) {
 
 }  // namespace
 
+void require_safety_factor(double value, const std::string& field) {
+  if (!(value > 0 && value <= kMaxSafetyFactor))
+    throw_input_error("", 0, field, "must lie in (0, {:.4g}], got {}", kMaxSafetyFactor, value);
+}
+
 std::uint32_t add_particle(World& w, double x, double y, double radius, double density) {
   require_finite(x, "x");
   require_finite(y, "y");

@@ -38,8 +38,12 @@ struct WallContactStore {
   std::size_t size() const { return particle.size(); }
 };
 
-// The largest timestep safety factor a run accepts (sqrt 2, see validate in step.cpp).
+// The largest timestep safety factor a run accepts: sqrt 2. For the translations sqrt 2 times the
+// per-particle estimate sqrt(m / k_tran) is a lower bound of the stable central-difference step
+// 2 / omega_max (Gershgorin: omega_max^2 <= max 2 k_tran / m).
 inline constexpr double kMaxSafetyFactor = 1.4142135623730951;
+// Refuses a safety factor outside (0, kMaxSafetyFactor] (NaN too), naming the field it came from.
+void require_safety_factor(double value, const std::string& field);
 
 struct WorldDef {
   double thickness = 1.0;        // disk thickness t [m]

@@ -151,8 +151,7 @@ void validate(const LabDef& def) {
   require_range(def.stop_strain_share, 0, 10, "stop_strain_share");
   require_range(def.stop_strain_floor, 0, 0.01, "stop_strain_floor");
   require_range(def.fast_factor, 1, 100, "fast_factor");
-  if (!(def.dt_safety > 0 && def.dt_safety <= kMaxSafetyFactor))
-    throw_input_error("", 0, "dt_safety", "must lie in (0, {:.4g}], got {}", kMaxSafetyFactor, def.dt_safety);
+  require_safety_factor(def.dt_safety, "dt_safety");
   if (def.cracking_factor) require_range(*def.cracking_factor, 1, def.fast_factor, "cracking_factor");
 }
 

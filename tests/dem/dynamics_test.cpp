@@ -205,4 +205,8 @@ TEST_CASE("timestep: the automatic step up to sqrt 2 of the estimate keeps the e
   w.def.new_contacts = lin;
   w.def.safety_factor = 1.5;
   CHECK_THROWS_WITH_AS(prepare(w), doctest::Contains("safety_factor: must lie in (0, 1.414], got 1.5"), gbmlab::InputError);
+  // The one range check the engine, the lab and the cli share, each naming its own field.
+  CHECK_NOTHROW(require_safety_factor(kMaxSafetyFactor, "f"));
+  CHECK_THROWS_WITH_AS(require_safety_factor(0, "--dt-safety"), doctest::Contains("--dt-safety: must lie in (0, 1.414], got 0"), gbmlab::InputError);
+  CHECK_THROWS_AS(require_safety_factor(std::nan(""), "f"), gbmlab::InputError);
 }
