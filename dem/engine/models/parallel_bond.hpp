@@ -3,6 +3,7 @@
 // carries force and moment until its peripheral stress reaches the tensile strength or its shear
 // stress the Coulomb strength. Once broken it stays a linear contact (its own linear part, from
 // zero at bonding) for as long as the pair touches. Inside a grain of a grain-based model.
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -116,35 +117,54 @@ struct ParallelBond {
     t.prop[r] = t.intern({{lp.mu, lp.incremental}, d.bond.sigma_c, d.bond.cohesion, std::tan(rad(d.bond.phi_deg)), d.bond.beta});
   }
 
-  static void forces(ForcePass& f, Table& t) {
+  // One row: the linear part, then the bond while intact. The reference kernel.
+  static void force_row(ForcePass& f, Table& t, std::size_t r) {
     auto& c = f.c;
-    const std::size_t n = t.size();
-#pragma omp for schedule(static) nowait
-    for (std::size_t r = 0; r < n; ++r) {
-      const std::uint32_t k = t.contact[r];
-      const auto m = f.motion(k);
-      const auto inc = m.in_contact_frame();
-      const auto& q = t.props[t.prop[r]];
-      c.out_break[k] = BreakMode::none;
-      const auto lin = linear_contact({t.kn[r], t.ks[r], q.linear.mu, q.linear.incremental}, {c.Fn[k], c.Fs[k]}, m.gap, inc);
-      c.Fn[k] = lin.Fn;
-      c.Fs[k] = lin.Fs;
-      double Fn = lin.Fn, Fs = lin.Fs, M = 0;
-      if (c.bond[k] == BondState::intact) {
-        const double g = t.strength[r];  // 1 but for heterogeneous grains: x 1 leaves the bits
-        const BondParams bp{t.kn_bar[r], t.ks_bar[r], t.R_bar[r], f.thickness, q.sigma_c * g, q.cohesion * g, q.tan_phi, q.beta};
-        const auto u = parallel_bond(bp, {t.Fn_bar[r], t.Fs_bar[r], t.M_bar[r]}, inc);
-        t.Fn_bar[r] = u.force.Fn, t.Fs_bar[r] = u.force.Fs, t.M_bar[r] = u.force.M;
-        if (u.broke != BreakMode::none) {
-          c.out_break[k] = u.broke;
-          t.break_Fn[r] = u.at_break.Fn, t.break_Fs[r] = u.at_break.Fs, t.break_M[r] = u.at_break.M;
-        } else {
-          Fn += u.force.Fn;
-          Fs += u.force.Fs;
-          M = u.force.M;
-        }
+    const std::uint32_t k = t.contact[r];
+    const auto m = f.motion(k);
+    const auto inc = m.in_contact_frame();
+    const auto& q = t.props[t.prop[r]];
+    c.out_break[k] = BreakMode::none;
+    const auto lin = linear_contact({t.kn[r], t.ks[r], q.linear.mu, q.linear.incremental}, {c.Fn[k], c.Fs[k]}, m.gap, inc);
+    c.Fn[k] = lin.Fn;
+    c.Fs[k] = lin.Fs;
+    double Fn = lin.Fn, Fs = lin.Fs, M = 0;
+    if (c.bond[k] == BondState::intact) {
+      const double g = t.strength[r];  // 1 but for heterogeneous grains: x 1 leaves the bits
+      const BondParams bp{t.kn_bar[r], t.ks_bar[r], t.R_bar[r], f.thickness, q.sigma_c * g, q.cohesion * g, q.tan_phi, q.beta};
+      const auto u = parallel_bond(bp, {t.Fn_bar[r], t.Fs_bar[r], t.M_bar[r]}, inc);
+      t.Fn_bar[r] = u.force.Fn, t.Fs_bar[r] = u.force.Fs, t.M_bar[r] = u.force.M;
+      if (u.broke != BreakMode::none) {
+        c.out_break[k] = u.broke;
+        t.break_Fn[r] = u.at_break.Fn, t.break_Fs[r] = u.at_break.Fs, t.break_M[r] = u.at_break.M;
+      } else {
+        Fn += u.force.Fn;
+        Fs += u.force.Fs;
+        M = u.force.M;
       }
-      f.output(k, m, Fn, Fs, M);
+    }
+    f.output(k, m, Fn, Fs, M);
+  }
+
+  // kLanes rows at a time (AVX-512, models/parallel_bond_lanes.cpp): force_row's IEEE operations
+  // in its order, lane by lane, so the same bits. The bond kernel is half a step and bound by its
+  // instruction count, not by its divisions or memory (bench/RESULTS.md): eight lanes share one
+  // instruction stream. Only where lanes_available() (AVX-512 F and DQ, checked once).
+  static constexpr std::size_t kLanes = 8;
+  static bool lanes_available();
+  static void force_lanes(ForcePass& f, Table& t, std::size_t r);
+
+  static void forces(ForcePass& f, Table& t) {
+    const std::size_t n = t.size(), blocks = (n + kLanes - 1) / kLanes;
+    const bool lanes = lanes_available();
+#pragma omp for schedule(static) nowait
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t r = b * kLanes;
+      if (lanes && r + kLanes <= n) {
+        force_lanes(f, t, r);
+      } else {
+        for (std::size_t q = r; q < std::min(n, r + kLanes); ++q) force_row(f, t, q);
+      }
     }
   }
 
