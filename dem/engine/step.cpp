@@ -15,7 +15,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double sign(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
+// 1, -1 or 0 (NaN too), without a branch: a vibrating particle's velocity changes sign at random,
+// and the mispredicted branches made the integration a fifth of a step.
+double sign(double v) { return static_cast<double>(static_cast<int>(v > 0) - static_cast<int>(v < 0)); }
 
 double min_radius(const World& w) {
   double r = kInf;
