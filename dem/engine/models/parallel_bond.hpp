@@ -147,8 +147,8 @@ struct ParallelBond {
   }
 
   // kLanes rows at a time (AVX-512, models/parallel_bond_lanes.cpp): force_row's IEEE operations
-  // in its order, lane by lane, so the same bits. The bond kernel is half a step and bound by its
-  // instruction count, not by its divisions or memory (bench/RESULTS.md): eight lanes share one
+  // in its order, lane by lane, so the same bits. The bond kernel was half a step, bound by its
+  // instruction count rather than its divisions (bench/RESULTS.md): eight lanes share one
   // instruction stream. Only where lanes_available() (AVX-512 F and DQ, checked once).
   static constexpr std::size_t kLanes = 8;
   static bool lanes_available();

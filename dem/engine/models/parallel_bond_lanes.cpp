@@ -1,8 +1,9 @@
 // ParallelBond::force_lanes: force_row (parallel_bond.hpp) over eight rows at once, AVX-512.
 // Every line mirrors one of pair_motion, in_contact_frame, linear_contact, parallel_bond and
 // contact_output, operation for operation and in the same order, so each lane has force_row's
-// bits; a branch there is a blend here. Compiled for AVX-512 by the function attribute alone,
-// called only where the CPU has it.
+// bits; a branch there is a blend here. A change to those kernels must be made here too:
+// tests/dem/bond_lanes_test.cpp compares the two bit for bit. Compiled for AVX-512 by the function
+// attribute alone, called only where the CPU has it.
 #include <immintrin.h>
 
 #include <cstdint>
