@@ -26,13 +26,14 @@ TEST_CASE("bond lanes: eight bonds at a time give the row kernel's bits, through
   BondDef bond;
   bond.E_bar = 60e9, bond.kratio = 2.5, bond.sigma_c = 50e6, bond.cohesion = 60e6, bond.phi_deg = 30, bond.lambda = 1;
   bond.beta = 0.8;
-  auto L = bonded_lattice(9, 9, 1e-3, lin, bond, 0.2, 7);  // jittered radii: some bonds at a distance
+  auto L = bonded_lattice(9, 10, 1e-3, lin, bond, 0.2, 7);  // jittered radii: some bonds at a distance
   World& w = L.world;
   prepare(w);
   auto& c = w.contacts;
   auto& t = c.of<ParallelBond>();
   const std::size_t n = t.size();
   REQUIRE(n > 3 * ParallelBond::kLanes);
+  REQUIRE(n % ParallelBond::kLanes != 0);  // a short last block: the rows' path too
 
   // A second property set, incremental and slipperier, on every third row.
   auto q = t.props[0];
@@ -64,14 +65,8 @@ TEST_CASE("bond lanes: eight bonds at a time give the row kernel's bits, through
   auto& rt = rows_store.of<ParallelBond>();
   auto& lt = lanes_store.of<ParallelBond>();
   for (std::size_t r = 0; r < n; ++r) ParallelBond::force_row(rows, rt, r);
-  const bool simd = ParallelBond::lanes_available();
-  for (std::size_t r = 0; r < n; r += ParallelBond::kLanes) {
-    if (simd && r + ParallelBond::kLanes <= n)
-      ParallelBond::force_lanes(lanes, lt, r);
-    else
-      for (std::size_t s = r; s < std::min(n, r + ParallelBond::kLanes); ++s) ParallelBond::force_row(lanes, lt, s);
-  }
-  if (!simd) MESSAGE("this CPU has no AVX-512: both sides ran the row kernel");
+  ParallelBond::forces(lanes, lt);  // the step's own dispatch: lanes where it can, rows for the last
+  if (!ParallelBond::lanes_available()) MESSAGE("this CPU has no AVX-512: both sides ran the row kernel");
 
   // Every branch of the row kernel was taken.
   int tension = 0, shear = 0, open = 0, slipped = 0, broken_before = 0;
