@@ -1,4 +1,5 @@
 gbmlab_add_test(common SOURCES common/csv_test.cpp common/output_files_test.cpp common/cores_test.cpp)
+gbmlab_add_test(ensemble SOURCES ensemble/runner_test.cpp LINK gbmlab::common)
 gbmlab_add_test(fitting SOURCES fitting/least_squares_test.cpp fitting/roots_test.cpp fitting/discrepancy_test.cpp fitting/power_test.cpp
   fitting/surrogate_test.cpp)
 gbmlab_add_test(rockmass SOURCES
