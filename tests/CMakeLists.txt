@@ -12,7 +12,7 @@ gbmlab_add_test(reports SOURCES reports/degradation_report_test.cpp reports/dem_
 gbmlab_add_test(app SOURCES app/cli_test.cpp app/bad_inputs_test.cpp LINK nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS cli)
 add_dependencies(gbmlab_app_tests gbmlab)
 gbmlab_add_test(dem_engine SOURCES
-  dem/laws_test.cpp dem/bond_lanes_test.cpp dem/two_body_test.cpp dem/dynamics_test.cpp dem/lattice_test.cpp dem/determinism_test.cpp
+  dem/laws_test.cpp dem/bond_lanes_test.cpp dem/integrate_test.cpp dem/two_body_test.cpp dem/dynamics_test.cpp dem/lattice_test.cpp dem/determinism_test.cpp
   dem/scene_test.cpp dem/rough_joint_test.cpp dem/broad_phase_test.cpp
   LINK gbmlab::dem_lab Eigen3::Eigen OpenMP::OpenMP_CXX LABELS physics)
 gbmlab_add_test(dem_lab SOURCES dem/lab_test.cpp dem/golden_test.cpp LABELS physics)

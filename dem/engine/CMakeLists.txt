@@ -1,4 +1,4 @@
-add_library(gbmlab_dem_engine world.cpp broad_phase.cpp step.cpp scene.cpp checkpoint.cpp models/parallel_bond_lanes.cpp)
+add_library(gbmlab_dem_engine world.cpp broad_phase.cpp step.cpp scene.cpp checkpoint.cpp integrate.cpp lanes.cpp models/parallel_bond_lanes.cpp)
 add_library(gbmlab::dem_engine ALIAS gbmlab_dem_engine)
 target_include_directories(gbmlab_dem_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gbmlab_dem_engine PUBLIC cxx_std_20)

@@ -9,15 +9,12 @@
 
 #include "common/error.hpp"
 #include "dem/engine/broad_phase.hpp"
+#include "dem/engine/integrate.hpp"
 
 namespace gbmlab::dem {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// 1, -1 or 0 (NaN too), without a branch: a vibrating particle's velocity changes sign at random,
-// and the mispredicted branches made the integration a fifth of a step.
-double sign(double v) { return static_cast<double>(static_cast<int>(v > 0) - static_cast<int>(v < 0)); }
 
 double min_radius(const World& w) {
   double r = kInf;
@@ -347,32 +344,8 @@ void forces(World& w, double dt) {
 }
 
 void integrate(World& w) {
-  auto& p = w.particles;
-  const double dt = w.dt, alpha = w.def.damping;
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t q = 0; q < n; ++q) {
-    switch (p.kind[q]) {
-      case ParticleKind::fixed: continue;
-      case ParticleKind::velocity:
-        p.vx[q] = p.prescribed_vx[q], p.vy[q] = p.prescribed_vy[q], p.w[q] = p.prescribed_w[q];
-        break;
-      case ParticleKind::free: {
-        double fx = p.fx[q] + p.applied_fx[q], fy = p.fy[q] + p.applied_fy[q], m = p.m[q];
-        // Local non-viscous damping (spec 1.5): opposes the motion with a fraction of the
-        // unbalanced force, so it does not depend on the timestep.
-        fx -= alpha * std::abs(fx) * sign(p.vx[q]);
-        fy -= alpha * std::abs(fy) * sign(p.vy[q]);
-        m -= alpha * std::abs(m) * sign(p.w[q]);
-        p.vx[q] += fx * p.inv_mass[q] * dt;
-        p.vy[q] += fy * p.inv_mass[q] * dt;
-        p.w[q] += m * p.inv_inertia[q] * dt;
-        break;
-      }
-    }
-    p.x[q] += p.vx[q] * dt;
-    p.y[q] += p.vy[q] * dt;
-  }
+  const double dt = w.dt;
+  integrate_particles(w.particles, dt, w.def.damping);
   auto& s = w.walls;
   for (std::size_t v = 0; v < s.size(); ++v) {
     s.x0[v] += s.vx[v] * dt, s.x1[v] += s.vx[v] * dt;

@@ -32,8 +32,8 @@ TEST_CASE("bond lanes: eight bonds at a time give the row kernel's bits, through
   auto& c = w.contacts;
   auto& t = c.of<ParallelBond>();
   const std::size_t n = t.size();
-  REQUIRE(n > 3 * ParallelBond::kLanes);
-  REQUIRE(n % ParallelBond::kLanes != 0);  // a short last block: the rows' path too
+  REQUIRE(n > 3 * kLanes);
+  REQUIRE(n % kLanes != 0);  // a short last block: the rows' path too
 
   // A second property set, incremental and slipperier, on every third row.
   auto q = t.props[0];
@@ -66,7 +66,7 @@ TEST_CASE("bond lanes: eight bonds at a time give the row kernel's bits, through
   auto& lt = lanes_store.of<ParallelBond>();
   for (std::size_t r = 0; r < n; ++r) ParallelBond::force_row(rows, rt, r);
   ParallelBond::forces(lanes, lt);  // the step's own dispatch: lanes where it can, rows for the last
-  if (!ParallelBond::lanes_available()) MESSAGE("this CPU has no AVX-512: both sides ran the row kernel");
+  if (!lanes_available()) MESSAGE("this CPU has no AVX-512: both sides ran the row kernel");
 
   // Every branch of the row kernel was taken.
   int tension = 0, shear = 0, open = 0, slipped = 0, broken_before = 0;

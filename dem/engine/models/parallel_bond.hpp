@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "common/units.hpp"
+#include "dem/engine/lanes.hpp"
 #include "dem/engine/models/linear.hpp"
 
 namespace gbmlab::dem {
@@ -149,9 +150,7 @@ struct ParallelBond {
   // kLanes rows at a time (AVX-512, models/parallel_bond_lanes.cpp): force_row's IEEE operations
   // in its order, lane by lane, so the same bits. The bond kernel was half a step, bound by its
   // instruction count rather than its divisions (bench/RESULTS.md): eight lanes share one
-  // instruction stream. Only where lanes_available() (AVX-512 F and DQ, checked once).
-  static constexpr std::size_t kLanes = 8;
-  static bool lanes_available();
+  // instruction stream. Only where lanes_available() (dem/engine/lanes.hpp).
   static void force_lanes(ForcePass& f, Table& t, std::size_t r);
 
   static void forces(ForcePass& f, Table& t) {

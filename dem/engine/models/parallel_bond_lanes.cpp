@@ -14,12 +14,7 @@ namespace gbmlab::dem {
 
 static_assert(sizeof(Kinematics) == 6 * sizeof(double), "the gathers index Kinematics as 6 doubles");
 static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "the scatters index ContactOutput as 4 doubles");
-static_assert(ParallelBond::kLanes == 8, "one __m512d per quantity");
-
-bool ParallelBond::lanes_available() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  return yes;
-}
+static_assert(kLanes == 8, "one __m512d per quantity");
 
 namespace {
 
