@@ -5,9 +5,8 @@
 # then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write the report folder (replaced),
 # with timing.md: every phase's and every test's wall time.
 #
-#   scripts/table3.sh [RUNS_DIR]               adaptive loading, capped at 0.025 m/s once cracked -> reports/dem_marble_adaptive/
-#   LOADING=uncapped scripts/table3.sh [DIR]   adaptive loading without the cap (the lab's default) -> reports/dem_marble_uncapped/
-#   LOADING=fixed scripts/table3.sh [DIR]      platens at 0.025 m/s, as reports/dem_marble/ was made
+#   scripts/table3.sh [RUNS_DIR]            adaptive loading, capped at 0.025 m/s once cracked -> reports/dem_marble_adaptive/
+#   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
 #
 # Runs go to RUNS_DIR (default runs/table3, runs/table3_fixed); every suite keeps its finished
 # tests, so after an interruption the same command continues where it stopped.
@@ -18,13 +17,11 @@ gbmlab=build/gbmlab
 case "${LOADING:-adaptive}" in
   # The cracking cap: intact peaks closer to the slow fixed rate (bench/RESULTS.md).
   adaptive) loading=(--cracking-factor 2); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
-  # The default of dem test and dem suite: faster, its peaks less close to the slow fixed rate.
-  uncapped) loading=(); runs=${1:-runs/table3_uncapped}; report=reports/dem_marble_uncapped ;;
   # The loading that made the committed reports/dem_marble/ (before adaptive loading was the
   # default). The post-peak stop rule has been stricter since (5 records in a row, and 20 % of the
   # peak strain past it), so a rerun can find a later peak where the old rule stopped early.
   fixed) loading=(--loading fixed --platen-velocity-m-s 0.025); runs=${1:-runs/table3_fixed}; report=reports/dem_marble ;;
-  *) echo "table3.sh: LOADING must be adaptive, uncapped or fixed" >&2; exit 2 ;;
+  *) echo "table3.sh: LOADING must be adaptive or fixed" >&2; exit 2 ;;
 esac
 mkdir -p "$runs"
 phases="$runs/phases.tsv"
