@@ -398,11 +398,15 @@ TEST_CASE("cli: Ctrl-C during genesis exits 130 with a message and writes nothin
 TEST_CASE("cli: a suite interrupted by Ctrl-C and rerun gives the uninterrupted suite's table, never the interrupted row") {
   // Issue 14's probe, item 1: the rerun kept the interrupted UCS test (16.9 MPa of 89.35) as finished.
   const auto dir = scratch("cli_suite_interrupt");
-  const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 4x10 "
+  const std::string suite = "dem suite --material " GBMLAB_SOURCE_DIR "/data/dem/marble_intact.toml --size-mm 6x15 "
                             "--sigma3-MPa 0,4 --seeds 1 --jobs 1 --no-plot --out ";
   REQUIRE(gbmlab(suite + (dir / "whole").string()).code == 0);
+  // Ctrl-C a second into the UCS test (about 3 s long here), whatever the genesis took: a fixed
+  // sleep from the start let a faster engine finish the whole suite first.
+  const auto log = (dir / "said").string();
   const std::string script = "bash -c '" + std::string(GBMLAB_BINARY_DIR "/gbmlab ") + suite + (dir / "cut").string() +
-                             " > /dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid; echo $? > " +
+                             " > " + log + " 2>&1 & pid=$!; for i in $(seq 600); do grep -q \"ucs: started\" " + log +
+                             " && break; sleep 0.1; done; sleep 1; kill -INT $pid; wait $pid; echo $? > " +
                              (dir / "code").string() + "'";
   REQUIRE(std::system(script.c_str()) == 0);
   std::ifstream code_in(dir / "code");
