@@ -1,7 +1,5 @@
 #include "dem/engine/integrate.hpp"
 
-#include <immintrin.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "dem/engine/lanes.hpp"
+#include "dem/engine/lanes_avx512.hpp"
 
 namespace gbmlab::dem {
 namespace {
@@ -17,16 +16,12 @@ namespace {
 // and the mispredicted branches made the integration a fifth of a step.
 double sign(double v) { return static_cast<double>(static_cast<int>(v > 0) - static_cast<int>(v < 0)); }
 
-#define GBMLAB_LANES [[gnu::target("avx512f,avx512dq"), gnu::always_inline]] inline
-GBMLAB_LANES __m512d column(const std::vector<double>& c, std::size_t q) { return _mm512_loadu_pd(c.data() + q); }
-GBMLAB_LANES __m512d damped(__m512d f, __m512d v, __m512d alpha) {  // f - alpha |f| sign(v)
+[[gnu::target("avx512f,avx512dq"), gnu::always_inline]] inline __m512d damped(__m512d f, __m512d v, __m512d alpha) {  // f - alpha |f| sign(v)
   const __m512d one = _mm512_set1_pd(1.0);
   const __m512d s = _mm512_sub_pd(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(v, _mm512_setzero_pd(), _CMP_GT_OQ), one),
                                   _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(v, _mm512_setzero_pd(), _CMP_LT_OQ), one));
-  const __m512d abs_f = _mm512_andnot_pd(_mm512_set1_pd(-0.0), f);
-  return _mm512_sub_pd(f, _mm512_mul_pd(_mm512_mul_pd(alpha, abs_f), s));
+  return _mm512_sub_pd(f, _mm512_mul_pd(_mm512_mul_pd(alpha, lanes::abs(f)), s));
 }
-#undef GBMLAB_LANES
 
 }  // namespace
 
@@ -55,19 +50,19 @@ void integrate_particle(ParticleStore& p, std::size_t q, double dt, double alpha
 
 [[gnu::target("avx512f,avx512dq")]] void integrate_free_lanes(ParticleStore& p, std::size_t q, double dt, double alpha) {
   const __m512d vdt = _mm512_set1_pd(dt), valpha = _mm512_set1_pd(alpha);
-  const __m512d vx0 = column(p.vx, q), vy0 = column(p.vy, q), w0 = column(p.w, q);
-  const __m512d fx = damped(_mm512_add_pd(column(p.fx, q), column(p.applied_fx, q)), vx0, valpha);
-  const __m512d fy = damped(_mm512_add_pd(column(p.fy, q), column(p.applied_fy, q)), vy0, valpha);
-  const __m512d m = damped(column(p.m, q), w0, valpha);
-  const __m512d inv_mass = column(p.inv_mass, q);
+  const __m512d vx0 = lanes::load(p.vx, q), vy0 = lanes::load(p.vy, q), w0 = lanes::load(p.w, q);
+  const __m512d fx = damped(_mm512_add_pd(lanes::load(p.fx, q), lanes::load(p.applied_fx, q)), vx0, valpha);
+  const __m512d fy = damped(_mm512_add_pd(lanes::load(p.fy, q), lanes::load(p.applied_fy, q)), vy0, valpha);
+  const __m512d m = damped(lanes::load(p.m, q), w0, valpha);
+  const __m512d inv_mass = lanes::load(p.inv_mass, q);
   const __m512d vx = _mm512_add_pd(vx0, _mm512_mul_pd(_mm512_mul_pd(fx, inv_mass), vdt));
   const __m512d vy = _mm512_add_pd(vy0, _mm512_mul_pd(_mm512_mul_pd(fy, inv_mass), vdt));
-  const __m512d w = _mm512_add_pd(w0, _mm512_mul_pd(_mm512_mul_pd(m, column(p.inv_inertia, q)), vdt));
+  const __m512d w = _mm512_add_pd(w0, _mm512_mul_pd(_mm512_mul_pd(m, lanes::load(p.inv_inertia, q)), vdt));
   _mm512_storeu_pd(p.vx.data() + q, vx);
   _mm512_storeu_pd(p.vy.data() + q, vy);
   _mm512_storeu_pd(p.w.data() + q, w);
-  _mm512_storeu_pd(p.x.data() + q, _mm512_add_pd(column(p.x, q), _mm512_mul_pd(vx, vdt)));
-  _mm512_storeu_pd(p.y.data() + q, _mm512_add_pd(column(p.y, q), _mm512_mul_pd(vy, vdt)));
+  _mm512_storeu_pd(p.x.data() + q, _mm512_add_pd(lanes::load(p.x, q), _mm512_mul_pd(vx, vdt)));
+  _mm512_storeu_pd(p.y.data() + q, _mm512_add_pd(lanes::load(p.y, q), _mm512_mul_pd(vy, vdt)));
 }
 
 // Most blocks are free particles: the platens' and fixed particles are few.

@@ -4,10 +4,9 @@
 // bits; a branch there is a blend here. A change to those kernels must be made here too:
 // tests/dem/bond_lanes_test.cpp compares the two bit for bit. Compiled for AVX-512 by the function
 // attribute alone, called only where the CPU has it.
-#include <immintrin.h>
-
 #include <cstdint>
 
+#include "dem/engine/lanes_avx512.hpp"
 #include "dem/engine/models/parallel_bond.hpp"
 
 namespace gbmlab::dem {
@@ -16,24 +15,7 @@ static_assert(sizeof(Kinematics) == 6 * sizeof(double), "the gathers index Kinem
 static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "the scatters index ContactOutput as 4 doubles");
 static_assert(kLanes == 8, "one __m512d per quantity");
 
-namespace {
-
-#define GBMLAB_LANES [[gnu::target("avx512f,avx512dq"), gnu::always_inline]] inline
-
-GBMLAB_LANES __m512d neg(__m512d x) { return _mm512_xor_pd(x, _mm512_set1_pd(-0.0)); }
-GBMLAB_LANES __m512d abs(__m512d x) { return _mm512_andnot_pd(_mm512_set1_pd(-0.0), x); }
-GBMLAB_LANES __m512d copysign(__m512d magnitude, __m512d sign) {
-  const __m512d s = _mm512_set1_pd(-0.0);
-  return _mm512_or_pd(_mm512_andnot_pd(s, magnitude), _mm512_and_pd(s, sign));
-}
-GBMLAB_LANES __m512d gather(const double* base, __m256i index) {  // the masked form: GCC 12 warns on the other's undefined source
-  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, index, base, 8);
-}
-GBMLAB_LANES __m512d load(const std::vector<double>& column, std::size_t r) { return _mm512_loadu_pd(column.data() + r); }
-
-#undef GBMLAB_LANES
-
-}  // namespace
+using namespace lanes;
 
 [[gnu::target("avx512f,avx512dq")]] void ParallelBond::force_lanes(ForcePass& f, Table& t, std::size_t r) {
   auto& c = f.c;
