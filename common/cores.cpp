@@ -12,15 +12,4 @@ int idle_cores(int cores) {
   return std::clamp(cores - static_cast<int>(std::lround(load)), 1, std::max(1, cores));
 }
 
-namespace {
-thread_local const CoreShare* t_share = nullptr;
-}
-
-void set_core_share(const CoreShare* share) { t_share = share; }
-
-std::optional<int> share_threads() {
-  if (!t_share) return std::nullopt;
-  return t_share->threads();
-}
-
 }  // namespace gbmlab

@@ -48,10 +48,7 @@ std::vector<JobOutcome> run_local(const std::vector<Job>& jobs, const EnsembleDe
   std::vector<JobOutcome> out(jobs.size());
   std::atomic<std::size_t> next{0};
   std::mutex log_mutex;
-  CoreShare share;
-  share.base = threads;
   auto worker = [&] {
-    set_core_share(&share);
     for (std::size_t k; (k = next++) < jobs.size();) {
       if (def.stop && def.stop->load()) {
         out[k] = {jobs[k].name, false, {}, "not started: interrupted", g_rank};
@@ -61,14 +58,10 @@ std::vector<JobOutcome> run_local(const std::vector<Job>& jobs, const EnsembleDe
         std::lock_guard lock(log_mutex);
         say(def, fmt::format("{}: started", jobs[k].name));
       }
-      ++share.running;
       out[k] = run_one(jobs[k], threads);
-      --share.running;
       std::lock_guard lock(log_mutex);
       say(def, fmt::format("{}: {}", jobs[k].name, out[k].ok ? "finished" : "failed: " + out[k].error));
     }
-    share.freed += threads;  // no job left here: these cores go to the jobs still running
-    set_core_share(nullptr);
   };
   if (workers == 1) {
     worker();

@@ -4,9 +4,7 @@
 //
 // On one machine: `workers` jobs at a time on threads, each with idle cores / workers OpenMP threads
 // (one thread per job and as many jobs as cores is the efficient default: a DEM test on one
-// thread wastes nothing, and 2 threads on a loaded machine only wait). Once no job is left to
-// start, a worker's threads go to the jobs still running (CoreShare, common/cores.hpp), which take
-// them when they next ask share_threads(). Under Open MPI (the
+// thread wastes nothing, and 2 threads on a loaded machine only wait). Under Open MPI (the
 // process was started by mpirun with more than one rank): a work queue over the ranks; every rank
 // builds the same job list (the same command line), rank 0 hands out job indices as ranks ask,
 // runs jobs itself between messages, gathers the results and shares them with every rank (so all

@@ -6,9 +6,7 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <omp.h>
 
-#include "common/cores.hpp"
 #include "common/error.hpp"
 #include "dem/lab/gauge.hpp"
 #include "dem/lab/membrane.hpp"
@@ -133,11 +131,6 @@ struct Monitor {
   double every_seconds;
   Clock::time_point start = Clock::now(), last = start;
   bool stopped() const { return stop && stop->load(); }
-  // Under an ensemble's core share, the threads this test may use now (more once other workers
-  // have no job left); the engine's bits do not depend on the count.
-  static void follow_core_share() {
-    if (const auto n = share_threads(); n && *n != omp_get_max_threads()) omp_set_num_threads(*n);
-  }
   bool due() {
     if (!progress || Clock::now() - last <= std::chrono::duration<double>(every_seconds)) return false;
     last = Clock::now();
@@ -359,7 +352,6 @@ void isotropic_stage(World& w, LabState& st, const LabDef& def, Monitor& mon, Ch
     }
     if (mon.due()) mon.progress({st.iso_k + 1, 0, 0, 0, mon.seconds(), 0, "isotropic"});
     if (((st.iso_k + 1) % def.record_every) == 0) {
-      Monitor::follow_core_share();
       ++st.iso_k;  // this step is done: a resumed test starts at the next one
       cp.maybe(w, st, st.wall_seconds_before + mon.seconds());
       --st.iso_k;
@@ -498,7 +490,6 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       r.stop_reason = "interrupted";
       break;
     }
-    Monitor::follow_core_share();
     cp.maybe(w, st, st.wall_seconds_before + mon.seconds());
   }
   r.peak_stress = st.peak;

@@ -13,9 +13,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
-#include <omp.h>
 
-#include "common/cores.hpp"
 #include "common/error.hpp"
 #include "dem/lab/lab.hpp"
 #include "dem/lab/membrane.hpp"
@@ -661,40 +659,4 @@ TEST_CASE("lab: a test interrupted (Ctrl-C) and resumed from its checkpoint give
   REQUIRE(resumed.records.size() == plain.records.size());
   CHECK(resumed.records.back().axial_stress == plain.records.back().axial_stress);
   CHECK_FALSE(std::filesystem::exists(cp.path));  // removed once finished
-}
-
-TEST_CASE("lab: a test under an ensemble's core share takes the threads another worker freed, mid-test, with the same bits") {
-  const int threads_before = omp_get_max_threads();
-  const auto s = tiny_specimen(2);
-  LabDef L;
-  L.test = LabTest::ucs;
-  L.progress_seconds = 0;  // a progress call every record
-  omp_set_num_threads(1);
-  auto plain_world = build_world(s, intact());
-  const auto plain = run_lab_test(plain_world, L);
-
-  gbmlab::CoreShare share;
-  share.base = 1;
-  share.running = 1;
-  gbmlab::set_core_share(&share);
-  int calls = 0, threads_early = 0, threads_late = 0;
-  auto w = build_world(s, intact());
-  const auto shared = run_lab_test(w, L, [&](const LabProgress& p) {
-    if (p.stage != std::string_view("loading")) return;
-    ++calls;
-    if (calls == 5) threads_early = omp_get_max_threads();
-    if (calls == 10) share.freed = 1;  // the other worker found no job left
-    threads_late = omp_get_max_threads();
-  });
-  gbmlab::set_core_share(nullptr);
-  omp_set_num_threads(threads_before);
-  REQUIRE(calls > 12);
-  CHECK(threads_early == 1);
-  CHECK(threads_late == 2);
-  CHECK_FALSE(gbmlab::share_threads());
-  CHECK(shared.steps == plain.steps);
-  CHECK(shared.peak_stress == plain.peak_stress);
-  REQUIRE(shared.records.size() == plain.records.size());
-  CHECK(shared.records.back().axial_stress == plain.records.back().axial_stress);
-  CHECK(shared.events.size() == plain.events.size());
 }
