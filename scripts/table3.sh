@@ -6,6 +6,8 @@
 # with timing.md: every phase's and every test's wall time.
 #
 #   scripts/table3.sh [RUNS_DIR]            adaptive loading, capped at 0.025 m/s once cracked -> reports/dem_marble_adaptive/
+#   LOADING=uncapped scripts/table3.sh [DIR]  the lab's default adaptive loading (no cap) -> reports/dem_marble_uncapped/
+#   LOADING=fast scripts/table3.sh [DIR]    uncapped, and the timestep at 1.2 x its critical estimate -> reports/dem_marble_fast/
 #   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
 #
 # Runs go to RUNS_DIR (default runs/table3, runs/table3_fixed); every suite keeps its finished
@@ -17,11 +19,14 @@ gbmlab=build/gbmlab
 case "${LOADING:-adaptive}" in
   # The cracking cap: intact peaks closer to the slow fixed rate (bench/RESULTS.md).
   adaptive) loading=(--cracking-factor 2); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
+  # Screening speeds: fewer steps for peaks ~1-3 % high (bench/RESULTS.md, the cap and dt sections).
+  uncapped) loading=(); runs=${1:-runs/table3_uncapped}; report=reports/dem_marble_uncapped ;;
+  fast) loading=(--dt-safety 1.2); runs=${1:-runs/table3_fast}; report=reports/dem_marble_fast ;;
   # The loading that made the committed reports/dem_marble/ (before adaptive loading was the
   # default). The post-peak stop rule has been stricter since (5 records in a row, and 20 % of the
   # peak strain past it), so a rerun can find a later peak where the old rule stopped early.
   fixed) loading=(--loading fixed --platen-velocity-m-s 0.025); runs=${1:-runs/table3_fixed}; report=reports/dem_marble ;;
-  *) echo "table3.sh: LOADING must be adaptive or fixed" >&2; exit 2 ;;
+  *) echo "table3.sh: LOADING must be adaptive, uncapped, fast or fixed" >&2; exit 2 ;;
 esac
 mkdir -p "$runs"
 phases="$runs/phases.tsv"
