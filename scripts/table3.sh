@@ -3,14 +3,15 @@
 # on the full 20 x 50 mm specimen, 3 seeds of intact marble (tension, UCS, biaxial 3.5-35 MPa) and
 # of granulated marble (tension, UCS), one seed of granulated biaxial tests (3.5, 10, 35 MPa);
 # then `gbmlab dem compare`, `hb fit` and `rockmass analyze` write the report folder (replaced),
-# with timing.md: every phase's and every test's wall time.
+# with timing.md: every phase's and every test's wall time. After the geneses the intact and the
+# granulated suites run side by side, one test at a time each.
 #
 #   scripts/table3.sh [RUNS_DIR]            adaptive loading, capped at 0.025 m/s once cracked -> reports/dem_marble_adaptive/
 #   LOADING=uncapped scripts/table3.sh [DIR]  the lab's default adaptive loading (no cap) -> reports/dem_marble_uncapped/
 #   LOADING=fast scripts/table3.sh [DIR]    uncapped, and the timestep at 1.2 x its critical estimate -> reports/dem_marble_fast/
 #   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
 #
-# Runs go to RUNS_DIR (default runs/table3, runs/table3_fixed); every suite keeps its finished
+# Runs go to RUNS_DIR (default runs/table3, runs/table3_uncapped, _fast, _fixed); every suite keeps its finished
 # tests, so after an interruption the same command continues where it stopped.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -31,33 +32,61 @@ esac
 mkdir -p "$runs"
 phases="$runs/phases.tsv"
 : > "$phases"
-phase() {  # phase NAME COMMAND...: runs it and notes its wall time
+phase() {  # phase NAME COMMAND...: runs it and notes its wall time and its start (s from the script's)
   local name=$1 t0=$SECONDS
   shift
   "$@"
-  printf '%s\t%s\n' "$name" $((SECONDS - t0)) >> "$phases"
+  printf '%s\t%s\t%s\n' "$name" $((SECONDS - t0)) "$t0" >> "$phases"
 }
+suite() { $gbmlab dem suite "${loading[@]}" --jobs 1 --force "$@"; }
 
-phase "intact: genesis x 3, tension, UCS, biaxial 3.5-35 MPa, 3 seeds" \
-  $gbmlab dem suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 "${loading[@]}" \
-  --out "$runs/intact" --force
-# The granulated specimens are the intact ones: genesis and grains do not read the smooth-joint properties.
-for seed in 1 2 3; do
-  for dir in "$runs/granulated/seed$seed" "$runs/granulated_confined/seed$seed"; do
-    [ "$seed" != 1 ] && [[ "$dir" == *confined* ]] && continue
-    mkdir -p "$dir"
-    [ -e "$dir/specimen" ] || cp -r "$runs/intact/seed$seed/specimen" "$dir/"
+# Genesis first, two seeds at a time. The granulated specimens are the intact ones: genesis and
+# grains do not read the smooth-joint properties.
+genesis() {
+  local dir="$runs/intact/seed$1/specimen"
+  [ -e "$dir/specimen.json" ] ||
+    $gbmlab dem specimen --material data/dem/marble_intact.toml --seed "$1" --threads 1 --no-plot --out "$dir" --force > /dev/null
+}
+geneses() {
+  genesis 1 & local one=$!
+  genesis 2
+  wait $one
+  genesis 3
+}
+phase "genesis, seeds 1-3" geneses
+
+# Then two streams side by side, a test at a time each, so that neither suite's last tests leave a
+# core idle for long: the intact suite, and the granulated ones.
+intact() {
+  phase "intact: tension, UCS, biaxial 3.5-35 MPa, 3 seeds" \
+    suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 --out "$runs/intact"
+}
+granulated() {
+  for seed in 1 2 3; do
+    for dir in "$runs/granulated/seed$seed" "$runs/granulated_confined/seed$seed"; do
+      [ "$seed" != 1 ] && [[ "$dir" == *confined* ]] && continue
+      mkdir -p "$dir"
+      [ -e "$dir/specimen" ] || cp -r "$runs/intact/seed$seed/specimen" "$dir/"
+    done
   done
-done
-phase "granulated: tension, UCS, 3 seeds" \
-  $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 "${loading[@]}" \
-  --out "$runs/granulated" --force
-for test in tension ucs; do
-  [ -e "$runs/granulated_confined/seed1/$test" ] || cp -r "$runs/granulated/seed1/$test" "$runs/granulated_confined/seed1/"
-done
-phase "granulated: biaxial 3.5, 10, 35 MPa, seed 1" \
-  $gbmlab dem suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 "${loading[@]}" \
-  --out "$runs/granulated_confined" --force
+  # The confined suite first (its seed-1 tension and UCS are the 3-seed suite's), so the two
+  # streams end closer together.
+  phase "granulated: tension, UCS, biaxial 3.5, 10, 35 MPa, seed 1" \
+    suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 --out "$runs/granulated_confined"
+  for test in tension ucs; do
+    [ -e "$runs/granulated/seed1/$test" ] || cp -r "$runs/granulated_confined/seed1/$test" "$runs/granulated/seed1/"
+  done
+  phase "granulated: tension, UCS, seeds 2-3" \
+    suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 --out "$runs/granulated"
+}
+{ intact 2>&1 | sed -u 's/^/[intact] /'; } &
+intact_pid=$!
+{ granulated 2>&1 | sed -u 's/^/[granulated] /'; } &
+granulated_pid=$!
+status=0
+wait $intact_pid || status=$?
+wait $granulated_pid || status=$?
+[ $status = 0 ] || { echo "table3.sh: a suite failed (exit $status); rerun the same command to continue" >&2; exit $status; }
 $gbmlab dem compare --intact "$runs/intact" --granulated "$runs/granulated" \
   --granulated-envelope "$runs/granulated_confined/triaxial.csv" --out "$report" --force
 cp "$runs/intact/triaxial.csv" "$report"/triaxial_intact.csv
