@@ -4,9 +4,9 @@
   scripts/lab_timing.py PHASES.tsv SUITE_DIR...  > timing.md
 
 PHASES.tsv: one line per phase of the calling script, "name<TAB>seconds[<TAB>start]" (each suite's
-wall time, genesis included; start in seconds from the script's). With starts, phases may overlap
-and the total is the span from the first start to the last end; without, they ran one after the
-other and the total is their sum. Each test's row comes from its summary.json (steps, wall_time_s, stop_reason).
+wall time, genesis included; start in seconds from the script's; without one, a phase began where
+the one before it ended). Phases may overlap: the total is the span from the first start to the
+last end. Each test's row comes from its summary.json (steps, wall_time_s, stop_reason).
 """
 import json
 import pathlib
@@ -23,20 +23,17 @@ def main():
                 continue
             rows.append((f"{pathlib.Path(root).name}/{f.parent.parent.name}/{f.parent.name}", s["steps"],
                          s["wall_time_s"], s.get("peak_strength_MPa"), s.get("stop_reason", "")))
-    if all(len(p) == 3 for p in phases):
-        start = min(float(p[2]) for p in phases)
-        total = max(float(p[2]) + float(p[1]) for p in phases) - start
-        print("| phase | from s | to s | wall s |\n|---|---:|---:|---:|")
-        for name, sec, t0 in phases:
-            t0 = float(t0) - start
-            print(f"| {name} | {t0:.0f} | {t0 + float(sec):.0f} | {float(sec):.0f} |")
-        print(f"| **total** (first start to last end) | | | **{total:.0f}** ({total / 60:.1f} min) |\n")
-    else:
-        total = sum(float(p[1]) for p in phases)
-        print("| phase | wall s |\n|---|---:|")
-        for name, sec in phases:
-            print(f"| {name} | {float(sec):.0f} |")
-        print(f"| **total** | **{total:.0f}** ({total / 60:.1f} min) |\n")
+    spans, end = [], 0.0  # (name, from, to); a phase with no start began where the one before ended
+    for p in phases:
+        t0 = float(p[2]) if len(p) == 3 else end
+        end = t0 + float(p[1])
+        spans.append((p[0], t0, end))
+    start = min((t0 for _, t0, _ in spans), default=0.0)
+    total = max((t1 for _, _, t1 in spans), default=start) - start
+    print("| phase | from s | to s | wall s |\n|---|---:|---:|---:|")
+    for name, t0, t1 in spans:
+        print(f"| {name} | {t0 - start:.0f} | {t1 - start:.0f} | {t1 - t0:.0f} |")
+    print(f"| **total** (first start to last end) | | | **{total:.0f}** ({total / 60:.1f} min) |\n")
     print("| test | steps | wall s | peak MPa | ended by |\n|---|---:|---:|---:|---|")
     for name, steps, wall, peak, why in rows:
         print(f"| {name} | {steps} | {wall:.0f} | {'' if peak is None else f'{peak:.4g}'} | {why} |")
