@@ -96,6 +96,7 @@ struct LoadingOptions {
   std::string loading = "adaptive";
   double platen_velocity = 0.0125, fast_factor = 8, unbalanced_target = 5e-4, strain_limit = 0.02;
   std::optional<double> cracking_factor;  // none: no cap after the first crack
+  std::optional<double> quasi_static_transits;  // none: LabDef's per-test default
   std::optional<double> stop_fraction;
   double stop_strain_share = 0.2;
   double dt_safety = LabDef{}.dt_safety;
@@ -126,6 +127,8 @@ LabDef lab_def(const std::string& test, double sigma3_MPa, const LoadingOptions&
   d.fast_factor = o.fast_factor;
   if (o.cracking_factor) require_range(*o.cracking_factor, 1, o.fast_factor, "--cracking-factor");
   d.cracking_factor = o.cracking_factor;
+  if (o.quasi_static_transits) require_range(*o.quasi_static_transits, 0, 1e4, "--quasi-static-transits");
+  d.quasi_static_transits = o.quasi_static_transits;
   require_range(o.unbalanced_target, 1e-7, 0.1, "--unbalanced-target");
   d.unbalanced_target = o.unbalanced_target;
   require_range(o.strain_limit, 1e-6, 0.5, "--strain-limit");
@@ -302,6 +305,12 @@ void check_kept(const nlohmann::json& kept, const fs::path& file, const Material
     // before it was written every adaptive test held the default
     if (const double u = kept.value("unbalanced_target", LabDef{}.unbalanced_target); u != o.unbalanced_target)
       refuse("unbalanced_target", fmt::format("{}", u), fmt::format("{}", o.unbalanced_target));
+    // before it was written no test was run again slower
+    LabDef now;
+    now.test = kept.value("test", std::string()) == "tension" ? LabTest::tension : LabTest::ucs;
+    now.quasi_static_transits = o.quasi_static_transits;
+    if (const double t = kept.value("quasi_static_transits", 0.0); t != now.transits_required())
+      refuse("quasi_static_transits", fmt::format("{}", t), fmt::format("{}", now.transits_required()));
   }
   if (kept.value("specimen_width_m", 0.0) != size.width || kept.value("specimen_height_m", 0.0) != size.height)
     refuse("specimen_width_m", fmt::format("{:g} x {:g} mm", 1e3 * kept.value("specimen_width_m", 0.0), 1e3 * kept.value("specimen_height_m", 0.0)),
@@ -456,6 +465,9 @@ void add_loading_options(CLI::App* c, LoadingOptions& o) {
   c->add_option("--fast-factor", o.fast_factor, "adaptive: the fastest speed, x --platen-velocity-m-s")->capture_default_str();
   c->add_option("--cracking-factor", o.cracking_factor,
                 "adaptive: cap the speed at this x --platen-velocity-m-s once the specimen has cracked (default: no cap)");
+  c->add_option("--quasi-static-transits", o.quasi_static_transits,
+                "adaptive: run a test again, slower, when its peak came in fewer than 0.8 x this many wave transits "
+                "(default 60 for tension, 0 (off) for compression; the summary's peak_transits)");
   c->add_option("--unbalanced-target", o.unbalanced_target,
                 "adaptive: the unbalanced-force ratio the speed is held to (lower: slower, closer to quasi-static)")
       ->capture_default_str();

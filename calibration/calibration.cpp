@@ -156,6 +156,11 @@ std::vector<TestNeed> tests_for(const std::vector<Target>& targets, dem::Confine
     d.test = t;
     d.sigma3 = s3 * 1e6;
     d.confinement = confinement;
+    // Tension by the probe alone, as the shipped calibrations and the DEM diagnosis's trials were
+    // made. The quasi-static rerun (dem/lab/lab.hpp) moves a full-size sigma_t by -3 % (intact) and
+    // -23 % (granulated), and the tiny CI trials' power with it (the 75 deg friction twin's from
+    // 0.61 to 0.39): switching it on here means recalibrating the materials and rerunning the trials.
+    if (t == dem::LabTest::tension) d.quasi_static_transits = 0;
     need.push_back({name, d});
   };
   for (const auto& t : targets) {

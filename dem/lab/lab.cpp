@@ -85,6 +85,11 @@ double mid_width(const World& w, double y_mid, double half_band) {
   return hi - lo;
 }
 
+// What a test's peak is the peak of: sigma_t (tension), the UCS, the deviator (biaxial) [Pa].
+double strength_of(const LabDef& def, const LabRecord& x) {
+  return def.test == LabTest::tension ? -x.axial_stress : x.axial_stress - x.lateral_stress;
+}
+
 bool membrane(const LabDef& def) { return def.test == LabTest::biaxial && def.confinement == Confinement::membrane; }
 
 // The membrane's strip height: membrane_strip x the mean diameter of the free particles [m].
@@ -129,6 +134,7 @@ struct Monitor {
   const std::function<void(const LabProgress&)>& progress;
   const std::atomic<bool>* stop;
   double every_seconds;
+  const char* loading_stage;  // what progress calls the loading stage
   Clock::time_point start = Clock::now(), last = start;
   bool stopped() const { return stop && stop->load(); }
   bool due() {
@@ -153,6 +159,9 @@ void validate(const LabDef& def) {
   require_range(def.fast_factor, 1, 100, "fast_factor");
   require_safety_factor(def.dt_safety, "dt_safety");
   if (def.cracking_factor) require_range(*def.cracking_factor, 1, def.fast_factor, "cracking_factor");
+  if (def.quasi_static_transits) require_range(*def.quasi_static_transits, 0, 1e4, "quasi_static_transits");
+  require_range(def.quasi_static_share, 0.1, 1, "quasi_static_share");
+  require_range(def.quasi_static_slowest, 1e-6, 1, "quasi_static_slowest");
 }
 
 // Stage 1: platens or grips, lateral servo walls, real inertia and the automatic timestep.
@@ -311,6 +320,18 @@ std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   return st;
 }
 
+// The fingerprint of the checkpoint at cp.path; empty when there is none (or of an older format).
+std::string stored_fingerprint(const LabCheckpoint& cp) {
+  if (cp.path.empty() || !std::filesystem::exists(cp.path)) return {};
+  BinaryReader in(read_file(cp.path), cp.path.string());
+  std::uint64_t magic = 0;
+  std::string fingerprint;
+  in.get(magic);
+  if (magic != kCheckpointMagic) return {};
+  in.get(fingerprint);
+  return fingerprint;
+}
+
 // Between steps: writes a checkpoint when one is due (every_steps or every_seconds since the last).
 struct Checkpointer {
   const LabCheckpoint& cp;
@@ -452,7 +473,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
 
     auto rec = record();
     r.records.push_back(rec);
-    const double strength = def.test == LabTest::tension ? -rec.axial_stress : rec.axial_stress - rec.lateral_stress;
+    const double strength = strength_of(def, rec);
     if (def.test == LabTest::biaxial) {
       st.sigma3_sum += rec.lateral_stress, ++st.sigma3_n;
       r.sigma3_worst_error = std::max(r.sigma3_worst_error, std::abs(rec.lateral_stress - def.sigma3) / def.sigma3);
@@ -472,7 +493,7 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
       const double secs = mon.seconds();
       const double rate = std::abs(rec.axial_strain) / std::max(secs, 1e-9);
       mon.progress({rec.step, rec.axial_strain, rec.axial_stress, st.peak, st.wall_seconds_before + secs,
-                    rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, "loading"});
+                    rate > 0 ? (def.strain_limit - std::abs(rec.axial_strain)) / rate : 0, mon.loading_stage});
     }
     st.below = st.past_peak && strength < stop_fraction * st.peak ? st.below + 1 : 0;
     if (st.below >= def.stop_records && std::abs(rec.axial_strain) >= stop_strain(std::abs(r.peak_strain))) {
@@ -505,14 +526,10 @@ void load_to_stop(World& w, LabState& st, const LabDef& def, Monitor& mon, Check
 void post_process(const LabDef& def, LabResult& r) {
   r.cracks = classify(r.events);
   const double peak = r.peak_stress;
-  auto strength_of = [&](const LabRecord& x) {
-    return def.test == LabTest::tension ? -x.axial_stress
-                                        : x.axial_stress - (def.test == LabTest::biaxial ? x.lateral_stress : 0);
-  };
   for (std::size_t k = 1; k < r.records.size(); ++k) {
     const auto& a = r.records[k - 1];
     const auto& c = r.records[k];
-    const double sa = strength_of(a), sc = strength_of(c), half = 0.5 * peak;
+    const double sa = strength_of(def, a), sc = strength_of(def, c), half = 0.5 * peak;
     if (sa < half && sc >= half) {
       const double f = (half - sa) / (sc - sa);
       const double ea = a.axial_strain + f * (c.axial_strain - a.axial_strain);
@@ -535,12 +552,27 @@ void post_process(const LabDef& def, LabResult& r) {
     }
 }
 
-}  // namespace
+// The record the peak was read at: the first with the greatest strength.
+const LabRecord* peak_record(const LabDef& def, const LabResult& r) {
+  const LabRecord* peak = nullptr;
+  for (const auto& x : r.records)
+    if (!peak || strength_of(def, x) > strength_of(def, *peak)) peak = &x;
+  return peak;
+}
 
-LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
-                       const std::atomic<bool>* stop, const LabCheckpoint& checkpoint) {
-  validate(def);
-  Monitor mon{progress, stop, def.progress_seconds};
+// The loading's wave transits to the peak (LabDef::quasi_static_transits): sqrt(sigma_p |eps_p| / rho)
+// / (2 v_p), the peak strain's time at the peak record's speed over the P-wave's crossing at the
+// peak secant; 0 for a test with no loaded peak.
+double peak_transits(const LabDef& def, const LabResult& r, double rho) {
+  const auto* peak = peak_record(def, r);
+  if (!peak || r.peak_stress <= 0 || peak->platen_velocity <= 0) return 0;
+  return std::sqrt(r.peak_stress * std::abs(peak->axial_strain) / rho) / (2 * peak->platen_velocity);
+}
+
+// One run of the test from w as given.
+LabResult run_once(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
+                   const std::atomic<bool>* stop, const LabCheckpoint& checkpoint, const char* loading_stage = "loading") {
+  Monitor mon{progress, stop, def.progress_seconds, loading_stage};
   LabState st;
   if (auto resumed = read_checkpoint(checkpoint, w)) {
     st = std::move(*resumed);
@@ -556,6 +588,9 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
   if (st.stage == LabState::loading && !st.r.interrupted) load_to_stop(w, st, def, mon, cp);
   auto& r = st.r;
   post_process(def, r);
+  double mass = 0;
+  for (const double m : w.particles.mass) mass += m;
+  r.peak_transits = peak_transits(def, r, mass / (st.rig.W0 * st.rig.H0 * st.rig.t));
   r.steps = w.step - st.step0;
   r.dt = w.dt;
   r.wall_seconds = st.wall_seconds_before + mon.seconds();
@@ -563,6 +598,41 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
     if (r.interrupted) write_checkpoint(checkpoint, w, [&] { auto c = st; c.wall_seconds_before = r.wall_seconds; return c; }());
     else std::filesystem::remove(checkpoint.path);
   }
+  return r;
+}
+
+}  // namespace
+
+LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress,
+                       const std::atomic<bool>* stop, const LabCheckpoint& checkpoint) {
+  validate(def);
+  const double required = def.transits_required();
+  if (def.loading == Loading::fixed || required == 0) return run_once(w, def, progress, stop, checkpoint);
+  // Both runs checkpoint to the same file, each under its own fingerprint. The second run's
+  // checkpoint means the probe ended: it runs again (the same bits, so the same speed) without one.
+  const std::string slow_run = checkpoint.fingerprint + "; quasi-static run at ";
+  const std::string stored = stored_fingerprint(checkpoint);
+  auto probe_checkpoint = checkpoint;
+  if (stored.starts_with(slow_run)) probe_checkpoint.path.clear();
+  const World start = w;
+  const auto probe = run_once(w, def, progress, stop, probe_checkpoint);
+  if (probe.interrupted || probe.peak_transits == 0 || probe.peak_transits >= def.quasi_static_share * required) return probe;
+  LabDef slow = def;
+  slow.loading = Loading::fixed;
+  slow.platen_velocity = std::max(peak_record(def, probe)->platen_velocity * probe.peak_transits / required,  // transits go as 1 / speed
+                                  def.quasi_static_slowest * def.platen_velocity);
+  // It ends where the probe did, or at 4 x the probe's peak strain (a slower peak comes at up to
+  // twice the strain), if later. A loose specimen can hang above its stop fraction: a tiny one
+  // with 74 % of its boundaries broken ran for minutes at 1e-4 m/s towards the 0.02 limit.
+  slow.strain_limit = std::min(def.strain_limit, std::max(std::abs(probe.records.back().axial_strain), 4 * std::abs(probe.peak_strain)));
+  auto slow_checkpoint = checkpoint;
+  slow_checkpoint.fingerprint = fmt::format("{}{:.17g} m/s", slow_run, slow.platen_velocity);
+  w = start;
+  auto r = run_once(w, slow, progress, stop, slow_checkpoint, "quasi-static run");
+  r.def = def;
+  r.runs = 2;
+  r.quasi_static_velocity = slow.platen_velocity;
+  r.steps += probe.steps, r.wall_seconds += probe.wall_seconds;
   return r;
 }
 

@@ -2,9 +2,10 @@
 // Virtual laboratory tests on a specimen world (spec 5): direct tension, uniaxial compression
 // (UCS) and biaxial ("triaxial" in 2D) compression with servo-controlled lateral walls or a
 // flexible membrane.
-// Real density, automatic timestep, local damping; platens (or grips) move at a constant speed
-// after a short ramp; the test stops past the peak at a fraction of it (tension 0.5, UCS 0.8,
-// biaxial 0.9, as Bahrani et al.'s Figure 11) or at a strain limit. LabDef holds every setting.
+// Real density, automatic timestep, local damping; platens (or grips) move at a fixed or an
+// adaptive speed after a short ramp; the test stops past the peak at a fraction of it (tension 0.5, UCS 0.8,
+// biaxial 0.9, as Bahrani et al.'s Figure 11) or at a strain limit; a test whose peak came faster
+// than the specimen's waves allow is run again slower. LabDef holds every setting.
 //
 // Sign convention: stresses and strains compression positive; axial is y. Biaxial strains and
 // the deviator count from the end of the isotropic stage. A tension test reports its tensile
@@ -100,6 +101,25 @@ struct LabDef {
   // per record, 200 steps whatever dt), but the peaks come out 1.5 % high (9 of 9 above those at
   // 0.4; bench/RESULTS.md): for screening runs, not for the reported numbers.
   double dt_safety = 0.8;             // [-]
+  // Quasi-static check: the wave transits the loading took to the peak, the time the peak strain
+  // takes at the peak's speed over a P-wave's crossing, |eps_p| c / (2 v_p) with c = sqrt(E_p / rho),
+  // E_p the peak secant and rho the bulk density (LabResult::peak_transits, reported by every test).
+  // A tension test peaks at 20-1,000x less strain than a compression test, so at the same speed it
+  // sees as many times fewer: the full-size marble at 0.0125 m/s, intact 11 and granulated 0.6,
+  // against >= 148 for every compression test of the capped loading; its sigma_t came out 4 % and
+  // 23 % high. An adaptive test with fewer than quasi_static_share x quasi_static_transits is run
+  // again from its start, once, at the fixed speed that would reach the first run's (the probe's)
+  // peak in quasi_static_transits, at least quasi_static_slowest x platen_velocity (the full-size
+  // granulated marble needs 1/150). At 60 seed 1's full-size sigma_t is within 1 % of its
+  // converged value for both marbles (bench/RESULTS.md). Once, not until the transits are met: a
+  // loose specimen's second peak can be a start-up spike at no strain, whose transits say nothing.
+  // none: 60 for tension, 0 (off) for compression, whose capped loading already gives >= 148.
+  std::optional<double> quasi_static_transits;  // [-]
+  double quasi_static_share = 0.8;    // [-]
+  double quasi_static_slowest = 1e-3; // [-]
+  double transits_required() const {  // this test's [-]
+    return quasi_static_transits.value_or(test == LabTest::tension ? 60.0 : 0.0);
+  }
   double progress_seconds = 2;        // between progress reports [s]
 };
 
@@ -146,8 +166,11 @@ struct LabResult {
   CrackCounts cracks, cracks_at_peak;
   bool peak_confirmed = false;       // the strength fell past post_peak_drop of the peak, with cracks
   double sigma3_mean = 0, sigma3_worst_error = 0;  // biaxial: measured confinement while loading [Pa], [-]
-  std::int64_t steps = 0;
-  double dt = 0, wall_seconds = 0;
+  double peak_transits = 0;          // [-] wave transits to the peak at the peak's speed (LabDef::quasi_static_transits)
+  int runs = 1;                      // runs of the loading: 1, or 2 when the probe was too fast
+  double quasi_static_velocity = 0;  // [m/s] the second run's fixed speed; 0 with one run
+  std::int64_t steps = 0;            // both runs'
+  double dt = 0, wall_seconds = 0;   // wall_seconds: both runs'
   bool interrupted = false;
   std::string stop_reason;
 };
@@ -167,8 +190,10 @@ struct LabCheckpoint {
 
 // Runs the test on w (particles and contacts of a specimen; walls are added here), in four stages:
 // set up the boundaries, bring a biaxial specimen to sigma3, load to the stop rule, read E, nu
-// and crack initiation. Threads are the caller's (OpenMP's current setting); nothing process-wide
-// is changed here.
+// and crack initiation. An adaptive test whose peak came in too few wave transits is run again
+// from w as it was given (LabDef::quasi_static_transits); the first run, the probe, writes no
+// checkpoint (a resumed test runs it again, to the same bits, before continuing the later run).
+// Threads are the caller's (OpenMP's current setting); nothing process-wide is changed here.
 LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress = {},
                        const std::atomic<bool>* stop = nullptr, const LabCheckpoint& checkpoint = {});
 

@@ -247,6 +247,14 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
   CHECK(lines[1].rfind("intact,UCS_MPa,73.5,68.4,", 0) == 0);
   CHECK(lines[1].find(",1,") != std::string::npos);  // one seed
   CHECK(gbmlab("dem compare --intact " + (dir / "suite").string() + " --no-plot --out " + (dir / "cmp").string()).code == 1);
+  // Its tension test peaked in too few wave transits at the reference speed and was run again slower.
+  std::ifstream tension_file(dir / "suite" / "seed1" / "tension" / "summary.json");
+  const auto tension = nlohmann::json::parse(tension_file);
+  CHECK(tension["quasi_static_runs"] == 2);
+  CHECK(tension["quasi_static_transits"] == 60);
+  CHECK(tension["peak_transits"].get<double>() >= 0.8 * 60);
+  CHECK(tension["quasi_static_velocity_m_s"].get<double>() < 0.0125);
+  CHECK(tension["platen_velocity_m_s"] == 0.0125);  // what the suite asked
   // A rerun keeps the finished tests instead of running them again.
   const auto again = gbmlab(suite + " --force");
   CHECK(again.code == 0);
@@ -265,6 +273,8 @@ TEST_CASE("cli: a small dem suite writes triaxial.csv that hb fit and diagnose r
       {suite + " --force --cracking-factor 9", "--cracking-factor"},
       {suite + " --force --dt-safety 1.2", "kept run used 0.8, this suite 1.2"},  // another timestep
       {suite + " --force --dt-safety 1.5", "--dt-safety: must lie in (0, 1.414]"},
+      {suite + " --force --quasi-static-transits 30", "kept run used 60, this suite 30"},  // another quasi-static rule
+      {suite + " --force --quasi-static-transits -1", "--quasi-static-transits"},
   };
   for (const auto& [args, message] : refused) {
     const auto rerun = gbmlab(args);

@@ -486,6 +486,63 @@ TEST_CASE("lab: a start-up fluctuation is not a peak, the post-peak stop needs a
   if (r.stop_reason.find("post-peak") == 0) CHECK(r.peak_confirmed);
 }
 
+TEST_CASE("lab: a tension test whose peak came in too few wave transits is run again slower, as a fixed-rate test at that speed") {
+  // The full-size granulated marble in tension peaked within the start-up ramp, in 0.6 transits,
+  // with sigma_t 23 % above its converged value; E read 49.5 GPa against 10.
+  const auto m = load_material(GBMLAB_SOURCE_DIR "/data/dem/marble_granulated_calibrated.toml");
+  const auto specimen = specimen_4x10(m, 1);
+  auto run = [&](const LabDef& L) {
+    auto w = build_world(specimen, m);
+    return run_lab_test(w, L);
+  };
+  LabDef L;
+  L.test = LabTest::tension;
+  const double required = L.transits_required();
+  CHECK(required == 60);
+  LabDef probe_only = L;
+  probe_only.quasi_static_transits = 0;
+  const auto probe = run(probe_only);
+  CHECK(probe.runs == 1);
+  CHECK(probe.peak_transits > 0);
+  CHECK(probe.peak_transits < L.quasi_static_share * required);  // the case
+  const auto r = run(L);
+  CHECK(r.runs == 2);
+  CHECK(r.peak_transits >= L.quasi_static_share * required);
+  CHECK(r.quasi_static_velocity < L.platen_velocity);
+  CHECK(r.def.loading == Loading::adaptive);  // what was asked, for the summary and kept-run checks
+  CHECK(r.peak_stress != probe.peak_stress);  // the probe's is a dynamic peak (here 17 % low; full size 23 % high)
+  CHECK(r.steps > probe.steps);               // the steps are every run's
+  // The reported run is a fixed-rate test at its speed from the same specimen, to the bit.
+  LabDef fixed = L;
+  fixed.loading = Loading::fixed, fixed.platen_velocity = r.quasi_static_velocity;
+  // ending where the probe did, or at 4 x its peak strain
+  fixed.strain_limit = std::max(std::abs(probe.records.back().axial_strain), 4 * std::abs(probe.peak_strain));
+  const auto f = run(fixed);
+  CHECK(f.runs == 1);
+  CHECK(f.peak_stress == r.peak_stress);
+  CHECK(f.E == r.E);
+  CHECK(f.records.size() == r.records.size());
+  CHECK(f.peak_transits == r.peak_transits);
+  CHECK(r.steps == probe.steps + f.steps);
+  // The transits from the records: the peak strain's time at its speed over the P-wave's
+  // crossing, c = sqrt(E_p / rho) at the peak secant E_p and the bulk density.
+  auto w = build_world(specimen, m);
+  double mass = 0;
+  for (const double q : w.particles.mass) mass += q;
+  const double rho = mass / (specimen.def.width * specimen.def.height * w.def.thickness);
+  const auto peak = std::max_element(f.records.begin(), f.records.end(),
+                                     [](const LabRecord& a, const LabRecord& b) { return a.axial_stress > b.axial_stress; });
+  const double eps = std::abs(peak->axial_strain), c = std::sqrt(f.peak_stress / eps / rho);
+  CHECK(f.peak_transits == approx(eps * c / (2 * peak->platen_velocity)).epsilon(0.02));  // the box is the particles' outline
+  // A compression test keeps its one run unless asked.
+  LabDef ucs;
+  ucs.test = LabTest::ucs;
+  CHECK(ucs.transits_required() == 0);
+  const auto u = run(ucs);
+  CHECK(u.runs == 1);
+  CHECK(u.peak_transits > 0);
+}
+
 TEST_CASE("lab: a weak specimen that peaks and breaks between two records is past its peak") {
   // The calibrated granulated marble in tension (sigma_b 37 kPa) on this packing peaks at the
   // first record, with no crack yet, and has broken by the next. The stop rule asked for cracks at
@@ -496,6 +553,7 @@ TEST_CASE("lab: a weak specimen that peaks and breaks between two records is pas
     auto w = build_world(specimen, m);
     LabDef L;
     L.test = LabTest::tension;
+    L.quasi_static_transits = 0;  // the probe alone, at the reference speed
     L.stop_records = stop_records, L.strain_limit = strain_limit;
     return run_lab_test(w, L);
   };
@@ -659,4 +717,37 @@ TEST_CASE("lab: a test interrupted (Ctrl-C) and resumed from its checkpoint give
   REQUIRE(resumed.records.size() == plain.records.size());
   CHECK(resumed.records.back().axial_stress == plain.records.back().axial_stress);
   CHECK_FALSE(std::filesystem::exists(cp.path));  // removed once finished
+}
+
+TEST_CASE("lab: a tension test interrupted in its quasi-static run resumes to the uninterrupted run's bits") {
+  // The probe writes its own checkpoint; the slower run its own, under a fingerprint with its
+  // speed. Resumed, the probe runs again without one and the slow run continues from its own.
+  const auto s = tiny_specimen(2);
+  LabDef L;
+  L.test = LabTest::tension;
+  L.progress_seconds = 0;
+  auto plain_world = build_world(s, intact());
+  const auto plain = run_lab_test(plain_world, L);
+  REQUIRE(plain.runs >= 2);
+  const auto dir = fresh_folder("quasi_static_checkpoint");
+  const LabCheckpoint cp{dir / "checkpoint.bin", "tension", 0, 0};
+  std::atomic<bool> stop{false};
+  int slow_calls = 0;
+  auto w = build_world(s, intact());
+  const auto first = run_lab_test(
+      w, L, [&](const LabProgress& p) { stop = p.stage == std::string("quasi-static run") && ++slow_calls == 10; }, &stop, cp);
+  REQUIRE(first.interrupted);
+  CHECK(first.runs == 2);
+  REQUIRE(std::filesystem::exists(cp.path));
+  stop = false;
+  auto w2 = build_world(s, intact());
+  const auto resumed = run_lab_test(w2, L, {}, &stop, cp);
+  CHECK_FALSE(resumed.interrupted);
+  CHECK(resumed.runs == plain.runs);
+  CHECK(resumed.quasi_static_velocity == plain.quasi_static_velocity);
+  CHECK(resumed.peak_stress == plain.peak_stress);
+  CHECK(resumed.steps == plain.steps);
+  REQUIRE(resumed.records.size() == plain.records.size());
+  CHECK(resumed.records.back().axial_stress == plain.records.back().axial_stress);
+  CHECK_FALSE(std::filesystem::exists(cp.path));
 }
