@@ -106,7 +106,7 @@ struct LabDef {
   // E_p the peak secant and rho the bulk density (LabResult::peak_transits, reported by every test).
   // A tension test peaks at 20-1,000x less strain than a compression test, so at the same speed it
   // sees as many times fewer: the full-size marble at 0.0125 m/s, intact 11 and granulated 0.6,
-  // against >= 148 for every compression test of the capped loading; its sigma_t came out 4 % and
+  // against >= 148 for every compression test of the capped loading; its sigma_t came out 3 % and
   // 23 % high. An adaptive test with fewer than quasi_static_share x quasi_static_transits is run
   // again from its start, once, at the fixed speed that would reach the first run's (the probe's)
   // peak in quasi_static_transits, at least quasi_static_slowest x platen_velocity (the full-size
@@ -191,8 +191,8 @@ struct LabCheckpoint {
 // Runs the test on w (particles and contacts of a specimen; walls are added here), in four stages:
 // set up the boundaries, bring a biaxial specimen to sigma3, load to the stop rule, read E, nu
 // and crack initiation. An adaptive test whose peak came in too few wave transits is run again
-// from w as it was given (LabDef::quasi_static_transits); the first run, the probe, writes no
-// checkpoint (a resumed test runs it again, to the same bits, before continuing the later run).
+// from w as it was given (LabDef::quasi_static_transits). Each run checkpoints under its own
+// fingerprint; a test resumed in its second run runs the probe again, to the same bits, first.
 // Threads are the caller's (OpenMP's current setting); nothing process-wide is changed here.
 LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(const LabProgress&)>& progress = {},
                        const std::atomic<bool>* stop = nullptr, const LabCheckpoint& checkpoint = {});
