@@ -295,18 +295,31 @@ void write_checkpoint(const LabCheckpoint& cp, const World& w, const LabState& s
   write_file_atomic(cp.path, out.bytes());
 }
 
+// The checkpoint file at cp.path read past its fingerprint; nullopt when there is none or it is
+// of the older format (which has no fingerprint there). A file that is no test checkpoint is refused.
+struct CheckpointFile {
+  BinaryReader in;
+  std::string fingerprint;
+};
+std::optional<CheckpointFile> open_checkpoint(const LabCheckpoint& cp) {
+  if (cp.path.empty() || !std::filesystem::exists(cp.path)) return std::nullopt;
+  BinaryReader in(read_file(cp.path), cp.path.string());
+  std::uint64_t magic = 0;
+  in.get(magic);
+  if (magic == kOlderCheckpointMagic) return std::nullopt;
+  if (magic != kCheckpointMagic) throw_input_error(cp.path.string(), 0, "", "not a test checkpoint");
+  std::string fingerprint;
+  in.get(fingerprint);
+  return CheckpointFile{std::move(in), std::move(fingerprint)};
+}
+
 // The test in the checkpoint, when there is one of this very test; nullopt when there is none or
 // it is of an older format or marks a finished loading (the test then starts over and the next
 // checkpoint replaces it).
 std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
-  if (cp.path.empty() || !std::filesystem::exists(cp.path)) return std::nullopt;
-  BinaryReader in(read_file(cp.path), cp.path.string());
-  std::uint64_t magic = 0;
-  std::string fingerprint;
-  in.get(magic);
-  if (magic == kOlderCheckpointMagic) return std::nullopt;
-  if (magic != kCheckpointMagic) throw_input_error(cp.path.string(), 0, "", "not a test checkpoint");
-  in.get(fingerprint);
+  auto file = open_checkpoint(cp);
+  if (!file) return std::nullopt;
+  auto& [in, fingerprint] = *file;
   if (fingerprint != cp.fingerprint && cp.replace_foreign) return std::nullopt;
   if (fingerprint != cp.fingerprint)
     throw_input_error(cp.path.string(), 0, "", "a checkpoint of another test ({}); remove it or use another folder", fingerprint);
@@ -318,18 +331,6 @@ std::optional<LabState> read_checkpoint(const LabCheckpoint& cp, World& w) {
   if (st.stage == LabState::done) return std::nullopt;  // written on an interruption before 2026-12-16: not resumable
   w = std::move(saved);
   return st;
-}
-
-// The fingerprint of the checkpoint at cp.path; empty when there is none (or of an older format).
-std::string stored_fingerprint(const LabCheckpoint& cp) {
-  if (cp.path.empty() || !std::filesystem::exists(cp.path)) return {};
-  BinaryReader in(read_file(cp.path), cp.path.string());
-  std::uint64_t magic = 0;
-  std::string fingerprint;
-  in.get(magic);
-  if (magic != kCheckpointMagic) return {};
-  in.get(fingerprint);
-  return fingerprint;
 }
 
 // Between steps: writes a checkpoint when one is due (every_steps or every_seconds since the last).
@@ -611,9 +612,9 @@ LabResult run_lab_test(World& w, const LabDef& def, const std::function<void(con
   // Both runs checkpoint to the same file, each under its own fingerprint. The second run's
   // checkpoint means the probe ended: it runs again (the same bits, so the same speed) without one.
   const std::string slow_run = checkpoint.fingerprint + "; quasi-static run at ";
-  const std::string stored = stored_fingerprint(checkpoint);
+  const auto stored = open_checkpoint(checkpoint);
   auto probe_checkpoint = checkpoint;
-  if (stored.starts_with(slow_run)) probe_checkpoint.path.clear();
+  if (stored && stored->fingerprint.starts_with(slow_run)) probe_checkpoint.path.clear();
   const World start = w;
   const auto probe = run_once(w, def, progress, stop, probe_checkpoint);
   if (probe.interrupted || probe.peak_transits == 0 || probe.peak_transits >= def.quasi_static_share * required) return probe;
