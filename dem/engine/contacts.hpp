@@ -36,10 +36,11 @@ using ModelId = std::uint8_t;
 enum class ContactKind : std::uint8_t { contact, bond, joint };
 
 // A contact's output slot, read by the per-particle sums: force on B, moments on A and B, packed
-// because the sums read them together (one cache line per contact instead of four).
+// because the sums read them together (one cache line per contact instead of four). The moments
+// are indexed by side (0: A, 1: B) so that a particle's sum picks its own without a branch.
 struct ContactOutput {
   double fx = 0, fy = 0;  // [N]
-  double mA = 0, mB = 0;  // [N m]
+  double m[2] = {0, 0};   // [N m] on A, on B
 };
 
 struct ContactColumns {

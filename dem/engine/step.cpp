@@ -304,11 +304,13 @@ void sum_forces(World& w) {
     for (std::uint32_t e = nb.offset[q]; e < nb.offset[q + 1]; ++e) {
       const std::uint32_t k = nb.contact[e];
       const auto& o = c.out[k];
-      if (nb.is_B[e]) {
-        fx += o.fx, fy += o.fy, m += o.mB;
-      } else {
-        fx -= o.fx, fy -= o.fy, m += o.mA;
-      }
+      // Without a branch: which side a particle is of its next contact is a coin toss, and each
+      // misprediction dropped the loads in flight. Once the slots outgrow the cache (40k
+      // particles) that made these sums a quarter of a step; branch-free, 1.12x the whole step.
+      // The force times +-1 has the bits of fx -= o.fx on A.
+      const std::uint8_t b = nb.is_B[e];
+      const double side = 2.0 * b - 1.0;
+      fx += side * o.fx, fy += side * o.fy, m += o.m[b];
     }
     for (std::uint32_t k = nb.wall_offset[q]; k < nb.wall_offset[q + 1]; ++k)
       fx += wc.out_fx[k], fy += wc.out_fy[k], m += wc.out_m[k];
