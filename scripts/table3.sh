@@ -10,13 +10,16 @@
 #   LOADING=uncapped scripts/table3.sh [DIR]  the lab's default adaptive loading (no cap) -> reports/dem_marble_uncapped/
 #   LOADING=fast scripts/table3.sh [DIR]    uncapped, and the timestep at 1.2 x its critical estimate -> reports/dem_marble_fast/
 #   LOADING=fixed scripts/table3.sh [DIR]   platens at 0.025 m/s, as reports/dem_marble/ was made
+#   LOADING=slow scripts/table3.sh [DIR]    the reference: compression at a fixed 0.0125 m/s, tension
+#                                           quasi-static (the lab's default) -> reports/dem_marble_slow/
 #
-# Runs go to RUNS_DIR (default runs/table3, runs/table3_uncapped, _fast, _fixed); every suite keeps its finished
+# Runs go to RUNS_DIR (default runs/table3, runs/table3_uncapped, _fast, _fixed, _slow); every suite keeps its finished
 # tests, so after an interruption the same command continues where it stopped.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
 gbmlab=build/gbmlab
+tension=(--tension)
 case "${LOADING:-adaptive}" in
   # The cracking cap: intact peaks closer to the slow fixed rate (bench/RESULTS.md).
   adaptive) loading=(--cracking-factor 2); runs=${1:-runs/table3}; report=reports/dem_marble_adaptive ;;
@@ -27,7 +30,11 @@ case "${LOADING:-adaptive}" in
   # default). The post-peak stop rule has been stricter since (5 records in a row, and 20 % of the
   # peak strain past it), so a rerun can find a later peak where the old rule stopped early.
   fixed) loading=(--loading fixed --platen-velocity-m-s 0.025); runs=${1:-runs/table3_fixed}; report=reports/dem_marble ;;
-  *) echo "table3.sh: LOADING must be adaptive, uncapped, fast or fixed" >&2; exit 2 ;;
+  # The slow fixed rate every loading is held to. A tension test at 0.0125 m/s peaks within 0.6
+  # (granulated) to 11 (intact) wave transits, so its tension tests run on their own at the lab's
+  # default, which reruns them at the speed of 60 transits (bench/RESULTS.md).
+  slow) loading=(--loading fixed --platen-velocity-m-s 0.0125); tension=(); runs=${1:-runs/table3_slow}; report=reports/dem_marble_slow ;;
+  *) echo "table3.sh: LOADING must be adaptive, uncapped, fast, fixed or slow" >&2; exit 2 ;;
 esac
 mkdir -p "$runs"
 phases="$runs/phases.tsv"
@@ -38,7 +45,18 @@ phase() {  # phase NAME COMMAND...: runs it and notes its wall time and its star
   "$@"
   printf '%s\t%s\t%s\n' "$name" $((SECONDS - t0)) "$t0" >> "$phases"
 }
-suite() { $gbmlab dem suite "${loading[@]}" --jobs 1 --force "$@"; }
+# tests MATERIAL SIGMA3_LIST SEEDS OUT: a suite, its tension tests with it (the slow table: before
+# it, one by one at the lab's default loading; each kept once finished, as the suite keeps its own).
+tests() {
+  local material=$1 sigma3=$2 seeds=$3 out=$4 seed
+  for seed in $(seq "$seeds"); do
+    [ ${#tension[@]} = 0 ] && [ ! -e "$out/seed$seed/tension/summary.json" ] || continue
+    $gbmlab dem test --material "$material" --specimen "$out/seed$seed/specimen" --test tension --threads 1 \
+      --out "$out/seed$seed/tension" --force > /dev/null
+  done
+  $gbmlab dem suite "${loading[@]}" --jobs 1 --force --material "$material" --sigma3-MPa "$sigma3" "${tension[@]}" \
+    --seeds "$seeds" --out "$out"
+}
 
 # Genesis first, two seeds at a time. The granulated specimens are the intact ones: genesis and
 # grains do not read the smooth-joint properties.
@@ -58,8 +76,7 @@ phase "genesis, seeds 1-3" geneses
 # Then two streams side by side, a test at a time each, so that neither suite's last tests leave a
 # core idle for long: the intact suite, and the granulated ones.
 intact() {
-  phase "intact: tension, UCS, biaxial 3.5-35 MPa, 3 seeds" \
-    suite --material data/dem/marble_intact.toml --sigma3-MPa 0,3.5,10,20,35 --tension --seeds 3 --out "$runs/intact"
+  phase "intact: tension, UCS, biaxial 3.5-35 MPa, 3 seeds" tests data/dem/marble_intact.toml 0,3.5,10,20,35 3 "$runs/intact"
 }
 granulated() {
   for seed in 1 2 3; do
@@ -72,12 +89,12 @@ granulated() {
   # The confined suite first (its seed-1 tension and UCS are the 3-seed suite's), so the two
   # streams end closer together.
   phase "granulated: tension, UCS, biaxial 3.5, 10, 35 MPa, seed 1" \
-    suite --material data/dem/marble_granulated.toml --sigma3-MPa 0,3.5,10,35 --tension --seeds 1 --out "$runs/granulated_confined"
+    tests data/dem/marble_granulated.toml 0,3.5,10,35 1 "$runs/granulated_confined"
   for test in tension ucs; do
-    [ -e "$runs/granulated/seed1/$test" ] || cp -r "$runs/granulated_confined/seed1/$test" "$runs/granulated/seed1/"
+    [ -e "$runs/granulated/seed1/$test" ] || [ ! -e "$runs/granulated_confined/seed1/$test" ] || cp -r "$runs/granulated_confined/seed1/$test" "$runs/granulated/seed1/"
   done
   phase "granulated: tension, UCS, seeds 2-3" \
-    suite --material data/dem/marble_granulated.toml --sigma3-MPa 0 --tension --seeds 3 --out "$runs/granulated"
+    tests data/dem/marble_granulated.toml 0 3 "$runs/granulated"
 }
 { intact 2>&1 | sed -u 's/^/[intact] /'; } &
 intact_pid=$!
