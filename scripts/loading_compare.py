@@ -4,8 +4,8 @@
   scripts/loading_compare.py REF_NAME=RUNS_DIR NAME=RUNS_DIR [NAME=RUNS_DIR ...] > comparison.md
 
 Each RUNS_DIR is a `scripts/table3.sh` runs folder (intact/, granulated/, granulated_confined/,
-each with seedN/TEST/summary.json). Per test kind (sigma_t, the UCS and its E, sigma1 at each
-confinement) it prints every loading's mean +- sd over seeds, each loading's paired difference
+each with seedN/TEST/summary.json). Per test kind (tension, UCS, biaxial at each confinement:
+its strength, E and cracks at the peak) it prints every loading's mean +- sd over seeds, each loading's paired difference
 from the reference (mean +- standard error over seeds, and each seed's), that difference in the
 reference's seed sd, and the test-steps. Only tests that every run has finished are compared, so
 a partial reference compares what it has.
@@ -27,12 +27,9 @@ def tests(root):
             if test == "specimen":
                 continue
             j = json.loads(summary.read_text())
-            if test == "tension":
-                values = {"sigma_t_MPa": -j["sigma3_MPa"]}
-            elif test == "ucs":
-                values = {"UCS_MPa": j["sigma1_MPa"], "E_GPa (UCS)": j["E_GPa"]}
-            else:
-                values = {"sigma1_MPa": j["sigma1_MPa"]}
+            strength = {"tension": ("sigma_t_MPa", -j["sigma3_MPa"]), "ucs": ("UCS_MPa", j["sigma1_MPa"])}
+            name, value = strength.get(test, ("sigma1_MPa", j["sigma1_MPa"]))
+            values = {name: value, "E_GPa": j["E_GPa"], "cracks at the peak": j["cracks_at_peak"]["total"]}
             for quantity, v in values.items():
                 out.setdefault((material, test, quantity), {})[seed] = (v, j["steps"])
     return out
@@ -41,7 +38,7 @@ def tests(root):
 def order(key):
     material, test, quantity = key
     rank = {"tension": -2, "ucs": -1}.get(test)
-    return (material != "intact", rank if rank is not None else float(test[8:-3]), quantity)
+    return (material != "intact", rank if rank is not None else float(test[8:-3]), quantity[0] in "Ec", quantity)
 
 
 def spread(values):
@@ -68,7 +65,7 @@ def main(args):
         for name, run in runs:
             mean, sd = spread([run[key][s][0] for s in seeds])
             cells.append(f"{mean:.4g} ± {sd:.2g}" if len(seeds) > 1 else f"{mean:.4g}")
-            if "E_GPa" not in key[2]:
+            if key[2].endswith("MPa"):
                 steps[name] += sum(run[key][s][1] for s in seeds)
             if run is ref:
                 continue
